@@ -1,0 +1,25 @@
+//! The analytic plants: the thesis' coordinate-free Euler–Lagrange equations of a
+//! quadrotor on SE(3) (Ch. 2, EL1–EL4) and of a quadrotor with a cable of n links
+//! (Ch. 3, Prop. 3.1), integrated on SO(3) × ℝ³ × (S²)ⁿ by a Lie-group Runge–Kutta
+//! method of order 4 (RKMK4).
+//!
+//! The derivation and every difference from the printed thesis are in
+//! `docs/derivation-ch3.md`.
+
+mod chain_dense;
+mod chain_recursive;
+mod energy;
+mod lie_rk4;
+mod rates;
+pub use lie_rk4::LieRk4;
+mod mass_coefficients;
+mod plant;
+mod vector_field;
+
+pub use chain_dense::accelerations_dense;
+pub use chain_recursive::ChainSolver;
+pub use energy::{input_power, mechanical_energy};
+pub use mass_coefficients::MassCoefficients;
+pub use plant::{AnalyticOptions, AnalyticPlant, Solver};
+pub use rates::Rates;
+pub use vector_field::{Accelerations, VectorField};

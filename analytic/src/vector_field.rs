@@ -1,0 +1,99 @@
+//! The right-hand side of the analytic plant: EL1–EL4 (Ch. 2) with the cable of
+//! Prop. 3.1 (Ch. 3) attached at the centre of mass.
+
+use nalgebra::Matrix3;
+use slung_geometry::Vec3;
+use slung_models::VehicleModel;
+use slung_plant::{Disturbance, Input, State};
+
+use crate::{accelerations_dense, ChainSolver, MassCoefficients, Rates, Solver};
+
+/// Accelerations of one evaluation: ẍ of the vehicle and ω̇ᵢ of every link.
+#[derive(Clone, Debug)]
+pub struct Accelerations {
+    /// ẍ, m/s², inertial.
+    pub x_ddot: Vec3,
+    /// ω̇ᵢ, rad/s², inertial.
+    pub link_omega_dot: Vec<Vec3>,
+}
+
+/// The vector field of one model with one disturbance, with its scratch space.
+#[derive(Clone, Debug)]
+pub struct VectorField {
+    model: VehicleModel,
+    coeffs: MassCoefficients,
+    j: Matrix3<f64>,
+    j_inv: Matrix3<f64>,
+    disturbance: Disturbance,
+    solver: Solver,
+    chain: ChainSolver,
+}
+
+impl VectorField {
+    /// The field of `model` (already validated) under `disturbance`.
+    pub fn new(model: VehicleModel, disturbance: Disturbance, solver: Solver) -> Self {
+        let j = model.quadrotor.inertia;
+        let j_inv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
+        Self {
+            coeffs: MassCoefficients::new(&model),
+            chain: ChainSolver::new(model.link_count()),
+            model,
+            j,
+            j_inv,
+            disturbance,
+            solver,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &VehicleModel {
+        &self.model
+    }
+
+    /// The disturbance.
+    pub fn disturbance(&self) -> &Disturbance {
+        &self.disturbance
+    }
+
+    /// ẍ and ω̇ᵢ at `state` under `input` (the translational part of EL2 / Prop. 3.1).
+    pub fn accelerations(&mut self, state: &State, input: &Input) -> Accelerations {
+        let mut wd = vec![Vec3::zeros(); self.model.link_count()];
+        let x_ddot = self.translational(state, input, &mut wd);
+        Accelerations {
+            x_ddot,
+            link_omega_dot: wd,
+        }
+    }
+
+    fn translational(&mut self, state: &State, input: &Input, wd: &mut [Vec3]) -> Vec3 {
+        // −f R e₃ + W_x θ_x (EL2; −fRe₃ + Δ_x in Prop. 3.1).
+        let external = -state.body.r.column(2) * input.f + self.disturbance.force(state);
+        match self.solver {
+            Solver::Recursive => self.chain.accelerations(&self.model, state, &external, wd),
+            Solver::Dense => {
+                let (xdd, w) = accelerations_dense(&self.model, &self.coeffs, state, &external);
+                wd.copy_from_slice(&w);
+                xdd
+            }
+        }
+    }
+
+    /// Writes the rates of every state component at `state` into `out`.
+    pub fn evaluate(&mut self, state: &State, input: &Input, out: &mut Rates) {
+        let b = &state.body;
+        let x_ddot = self.translational(state, input, &mut out.link_omega_dot);
+        // EL4: J Ω̇ + Ω × JΩ = M + W_R θ_R.
+        let moment = input.moment + self.disturbance.moment(state);
+        let omega_dot = self.j_inv * (moment - b.omega.cross(&(self.j * b.omega)));
+        out.x_dot = b.v;
+        out.v_dot = x_ddot;
+        out.r_generator = b.omega;
+        out.omega_dot = omega_dot;
+        for (g, l) in out.q_generator.iter_mut().zip(&state.links) {
+            // Tangential part of ωᵢ: the generator of q̇ᵢ = ωᵢ × qᵢ.
+            *g = l.omega - l.q * l.q.dot(&l.omega);
+        }
+        let force = -b.r.column(2) * input.f + self.disturbance.force(state);
+        out.power = force.dot(&b.v) + moment.dot(&b.omega);
+    }
+}

@@ -1,0 +1,15 @@
+//! The vehicle model: an immutable description of one quadrotor and the chain of cable
+//! links hanging from its centre of mass (thesis Ch. 2 for no links, Ch. 3 for n ≥ 1).
+//!
+//! Both plants are built from this one type, so mass and inertia have one source of
+//! truth. Quantities are SI; vectors and inertias are in the thesis body frame
+//! (DESIGN.md §2), which for a diagonal inertia is the same as the URDF body frame.
+
+mod error;
+mod vehicle_model;
+
+pub use error::ModelError;
+pub use vehicle_model::{CableLink, Quadrotor, Rotors, VehicleModel};
+
+/// Standard gravity used throughout the thesis and slung, m/s².
+pub const GRAVITY: f64 = 9.81;
