@@ -16,34 +16,67 @@
 //! `docs/derivation-ch3.md` derives this from the Lagrangian and shows it equals the
 //! ELwm form; the tests check the two solves agree to round-off.
 
-use nalgebra::Matrix3;
-use slung_geometry::{hat, Vec3};
+use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector2};
+use slung_geometry::Vec3;
 use slung_models::{VehicleModel, GRAVITY};
 use slung_plant::State;
 
 type Mat3 = Matrix3<f64>;
 
+/// Per-link results of the backward pass that the forward pass needs.
+#[derive(Clone, Copy, Debug)]
+struct LinkPass {
+    /// Âᵢ = mᵢ I + Aᵢ₊₁, kg.
+    a_hat: Mat3,
+    /// rhsᵢ = cᵢ + lᵢ‖q̇ᵢ‖² Âᵢ qᵢ, N, with cᵢ = mᵢ g e₃ + bᵢ₊₁.
+    rhs: Vec3,
+    /// An orthonormal basis Sᵢ of the tangent plane at qᵢ.
+    s: Matrix3x2<f64>,
+    /// Dᵢ⁻¹ with Dᵢ = jᵢ I₂ + lᵢ² Sᵢᵀ Âᵢ Sᵢ (2×2, SPD).
+    d_inv: Matrix2<f64>,
+    /// ‖q̇ᵢ‖², 1/s².
+    q_dot_sq: f64,
+}
+
+impl Default for LinkPass {
+    fn default() -> Self {
+        Self {
+            a_hat: Mat3::zeros(),
+            rhs: Vec3::zeros(),
+            s: Matrix3x2::zeros(),
+            d_inv: Matrix2::zeros(),
+            q_dot_sq: 0.0,
+        }
+    }
+}
+
 /// Scratch space for the recursion; reuse one per plant so evaluations do not allocate.
 #[derive(Clone, Debug, Default)]
 pub struct ChainSolver {
-    /// Âᵢ = mᵢ I + Aᵢ₊₁.
-    a_hat: Vec<Mat3>,
-    /// cᵢ + lᵢ‖q̇ᵢ‖² Âᵢ qᵢ: the part of the link-i torque balance not involving ẍᵢ₋₁.
-    rhs: Vec<Vec3>,
-    /// Kᵢ = Dᵢ⁻¹ lᵢ q̂ᵢ with Dᵢ = jᵢ(I − qqᵀ) + lᵢ² q̂ᵢᵀ Âᵢ q̂ᵢ + s qqᵀ.
-    k: Vec<Mat3>,
-    /// ‖q̇ᵢ‖².
-    q_dot_sq: Vec<f64>,
+    pass: Vec<LinkPass>,
+}
+
+/// An orthonormal basis (s₁, s₂) of the plane perpendicular to the unit vector `q`.
+fn tangent_basis(q: &Vec3) -> Matrix3x2<f64> {
+    // Cross with the coordinate axis least aligned with q: well conditioned everywhere.
+    let a = q.abs();
+    let axis = if a.x <= a.y && a.x <= a.z {
+        Vec3::x()
+    } else if a.y <= a.z {
+        Vec3::y()
+    } else {
+        Vec3::z()
+    };
+    let s1 = q.cross(&axis).normalize();
+    let s2 = q.cross(&s1);
+    Matrix3x2::from_columns(&[s1, s2])
 }
 
 impl ChainSolver {
     /// A solver for chains of `n` links.
     pub fn new(n: usize) -> Self {
         Self {
-            a_hat: vec![Mat3::zeros(); n],
-            rhs: vec![Vec3::zeros(); n],
-            k: vec![Mat3::zeros(); n],
-            q_dot_sq: vec![0.0; n],
+            pass: vec![LinkPass::default(); n],
         }
     }
 
@@ -59,59 +92,60 @@ impl ChainSolver {
         link_omega_dot: &mut [Vec3],
     ) -> Vec3 {
         let n = model.link_count();
-        if self.a_hat.len() != n {
+        if self.pass.len() != n {
             *self = Self::new(n);
         }
         let e3g = Vec3::new(0.0, 0.0, GRAVITY);
         let id = Mat3::identity();
 
-        // Backward pass: articulated inertia A and bias b of the subchain below joint i.
+        // Backward pass. With ω̇ᵢ = (Sᵢαᵢ) × qᵢ, i.e. q̂ᵢω̇ᵢ = Sᵢαᵢ, the torque balance
+        // jᵢω̇ᵢ = lᵢ q̂ᵢFᵢ in the basis Sᵢ reads jᵢαᵢ = −lᵢSᵢᵀFᵢ, and
+        // ẍᵢ = ẍᵢ₋₁ − lᵢSᵢαᵢ − lᵢ‖q̇ᵢ‖²qᵢ, Fᵢ = cᵢ − Âᵢẍᵢ. Eliminating αᵢ:
+        //   Dᵢ αᵢ = −lᵢ Sᵢᵀ(rhsᵢ − Âᵢẍᵢ₋₁),
+        //   Aᵢ = Âᵢ − lᵢ² (ÂᵢSᵢ) Dᵢ⁻¹ (ÂᵢSᵢ)ᵀ,  bᵢ = rhsᵢ − lᵢ² ÂᵢSᵢ Dᵢ⁻¹ Sᵢᵀ rhsᵢ.
         let mut a_below = Mat3::zeros();
         let mut b_below = Vec3::zeros();
         for i in (0..n).rev() {
             let link = &model.cable[i];
             let q = state.links[i].q;
-            let qd = state.links[i].omega.cross(&q);
-            let w2 = qd.norm_squared();
+            let w2 = state.links[i].omega.cross(&q).norm_squared();
             let l = link.length;
             let a_hat = id * link.mass + a_below;
             let c = e3g * link.mass + b_below;
-            let qh = hat(&q);
-            let qqt = q * q.transpose();
-            // −q̂ Â q̂ = q̂ᵀ Â q̂ is PSD and annihilates q; the q qᵀ term (any positive
-            // scale) makes D invertible without touching the tangent solution.
-            let s = l * l * a_hat.trace() / 3.0 + link.inertia;
-            let d = (id - qqt) * link.inertia - qh * a_hat * qh * (l * l) + qqt * s;
-            let d_inv = d.try_inverse().unwrap_or_else(Mat3::zeros);
-            let k = d_inv * qh * l;
             let rhs = c + a_hat * q * (l * w2);
-            // ẍᵢ = Pᵢ ẍᵢ₋₁ + dᵢ, Fᵢ = cᵢ − Âᵢ ẍᵢ = −Âᵢ Pᵢ ẍᵢ₋₁ + (cᵢ − Âᵢ dᵢ).
-            let p = id + qh * k * a_hat * l;
-            let dvec = -(qh * (k * rhs)) * l - q * (l * w2);
-            a_below = a_hat * p;
-            b_below = c - a_hat * dvec;
-            self.a_hat[i] = a_hat;
-            self.rhs[i] = rhs;
-            self.k[i] = k;
-            self.q_dot_sq[i] = w2;
+            let s = tangent_basis(&q);
+            let as_ = a_hat * s;
+            let d = Matrix2::identity() * link.inertia + s.transpose() * as_ * (l * l);
+            let d_inv = d.try_inverse().unwrap_or_else(|| Matrix2::repeat(f64::NAN));
+            let g = as_ * d_inv * (l * l);
+            a_below = a_hat - g * as_.transpose();
+            b_below = rhs - g * (s.transpose() * rhs);
+            self.pass[i] = LinkPass {
+                a_hat,
+                rhs,
+                s,
+                d_inv,
+                q_dot_sq: w2,
+            };
         }
 
         // The quadrotor: (m I + A₁) ẍ = m g e₃ + F_ext + b₁.
         let m = model.quadrotor.mass;
         let lhs = id * m + a_below;
         let x_ddot = lhs
-            .lu()
-            .solve(&(e3g * m + external_force + b_below))
+            .try_inverse()
+            .map(|inv| inv * (e3g * m + external_force + b_below))
             .unwrap_or_else(|| Vec3::repeat(f64::NAN));
 
-        // Forward pass: ω̇ᵢ = Kᵢ(rhsᵢ − Âᵢ ẍᵢ₋₁), then ẍᵢ.
+        // Forward pass: αᵢ, then ω̇ᵢ and ẍᵢ.
         let mut acc = x_ddot;
-        for i in 0..n {
+        for (i, p) in self.pass.iter().enumerate() {
             let q = state.links[i].q;
             let l = model.cable[i].length;
-            let wd = self.k[i] * (self.rhs[i] - self.a_hat[i] * acc);
-            link_omega_dot[i] = wd;
-            acc += -(hat(&q) * wd) * l - q * (l * self.q_dot_sq[i]);
+            let alpha: Vector2<f64> = -(p.d_inv * (p.s.transpose() * (p.rhs - p.a_hat * acc))) * l;
+            let s_alpha = p.s * alpha;
+            link_omega_dot[i] = s_alpha.cross(&q);
+            acc += -s_alpha * l - q * (l * p.q_dot_sq);
         }
         x_ddot
     }

@@ -12,7 +12,7 @@
 //! ωᵢ is integrated in ℝ³; after each step it is projected on the tangent plane of the
 //! new qᵢ (an O(h⁵) change, so the order is kept) so that qᵢ·ωᵢ = 0 holds to round-off.
 
-use slung_geometry::{dexp_inv, exp_so3, project_tangent, Vec3};
+use slung_geometry::{dexp_inv, exp_s2, exp_so3, project_tangent, Vec3};
 use slung_plant::{Input, State};
 
 use crate::{Rates, VectorField};
@@ -134,7 +134,7 @@ fn apply(base: &State, k: &Rates, scale: f64, out: &mut State) {
     out.body.omega = base.body.omega + k.omega_dot * scale;
     debug_assert_eq!(out.links.len(), base.links.len());
     for i in 0..base.links.len() {
-        out.links[i].q = exp_so3(&(k.q_generator[i] * scale)) * base.links[i].q;
+        out.links[i].q = exp_s2(&(k.q_generator[i] * scale), &base.links[i].q);
         out.links[i].omega = base.links[i].omega + k.link_omega_dot[i] * scale;
     }
 }

@@ -70,6 +70,9 @@ impl AnalyticPlant {
         options: AnalyticOptions,
     ) -> Result<Self, PlantError> {
         model.validate()?;
+        if let Some(why) = model.analytic_limitation() {
+            return Err(PlantError::Unsupported(why));
+        }
         initial.check(&model, INITIAL_STATE_TOLERANCE)?;
         if options.substeps == 0 {
             return Err(PlantError::Input("substeps must be at least 1".into()));

@@ -3,6 +3,7 @@
 use crate::{Mat3, Vec3};
 
 /// x̂ such that x̂ y = x × y for every y (thesis eq. `hat`).
+#[inline]
 pub fn hat(x: &Vec3) -> Mat3 {
     Mat3::new(0.0, -x.z, x.y, x.z, 0.0, -x.x, -x.y, x.x, 0.0)
 }
@@ -10,6 +11,7 @@ pub fn hat(x: &Vec3) -> Mat3 {
 /// The inverse of [`hat`] on skew-symmetric matrices. For a matrix that is not exactly
 /// skew-symmetric this returns the vee of its skew part, which is what the thesis' error
 /// vectors (e.g. e_R = ½(G R_dᵀR − RᵀR_d G)^∨) need.
+#[inline]
 pub fn vee(a: &Mat3) -> Vec3 {
     Vec3::new(
         0.5 * (a[(2, 1)] - a[(1, 2)]),

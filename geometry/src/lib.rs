@@ -5,6 +5,7 @@
 //! e₃ down); nothing here depends on the frame.
 
 pub mod attitude_error;
+pub mod frames;
 pub mod hat;
 pub mod link_error;
 pub mod so3;

@@ -5,6 +5,7 @@ use crate::{hat, vee, Mat3, Vec3};
 
 /// exp(x̂) by Rodrigues' formula: I + (sin θ/θ) x̂ + ((1 − cos θ)/θ²) x̂², θ = ‖x‖.
 /// Uses Taylor series below θ = 1e-4 so the coefficients keep full relative precision.
+#[inline]
 pub fn exp_so3(x: &Vec3) -> Mat3 {
     let t2 = x.norm_squared();
     let (a, b) = if t2 < 1e-8 {
@@ -23,6 +24,7 @@ pub fn exp_so3(x: &Vec3) -> Mat3 {
 /// The principal logarithm: the x with ‖x‖ ≤ π such that exp(x̂) = R. Accurate at and
 /// near θ = π, where the skew part of R vanishes and the axis is read from the symmetric
 /// part instead.
+#[inline]
 pub fn log_so3(r: &Mat3) -> Vec3 {
     let cos_t = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
     let w = vee(r); // = sin θ · axis
@@ -52,6 +54,7 @@ pub fn log_so3(r: &Mat3) -> Vec3 {
 /// dexp⁻¹ of so(3) in the left-trivialised convention: if Y(t) = exp(û(t)) Y₀ and
 /// Ẏ = ω̂ Y, then u̇ = dexp⁻¹_u(ω) = ω − ½ u×ω + (1/θ²)(1 − (θ/2) cot(θ/2)) u×(u×ω).
 /// For a right-trivialised equation (Ṙ = R Ω̂, R = R₀ exp(û)), use dexp⁻¹_{−u}(Ω).
+#[inline]
 pub fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
     let t2 = u.norm_squared();
     // c(θ) = (1 − (θ/2)cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + …
@@ -66,6 +69,7 @@ pub fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
 }
 
 /// ‖RᵀR − I‖ (Frobenius): how far a stored rotation has drifted from SO(3).
+#[inline]
 pub fn orthogonality_error(r: &Mat3) -> f64 {
     (r.transpose() * r - Mat3::identity()).norm()
 }

@@ -1,1 +1,12 @@
+//! The slung harness: scenarios in TOML, runs on either plant, traces, and the command
+//! line (`slung`), kept thin over these modules.
 
+pub mod cli;
+pub mod error;
+pub mod plants;
+pub mod run;
+pub mod run_record;
+pub mod scenario;
+pub mod trace;
+
+pub use error::HarnessError;

@@ -6,9 +6,11 @@
 //! (DESIGN.md §2), which for a diagonal inertia is the same as the URDF body frame.
 
 mod error;
+mod urdf;
 mod vehicle_model;
 
 pub use error::ModelError;
+pub use urdf::load_urdf;
 pub use vehicle_model::{CableLink, Quadrotor, Rotors, VehicleModel};
 
 /// Standard gravity used throughout the thesis and slung, m/s².

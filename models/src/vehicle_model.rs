@@ -30,6 +30,10 @@ pub struct Quadrotor {
     pub inertia: Matrix3<f64>,
     /// Rotor layout and limits, when the model gives them.
     pub rotors: Option<Rotors>,
+    /// Where the first cable joint sits, m, body frame (thesis frame, b₃ down). The
+    /// thesis attaches the cable at the centre of mass (zero); only the engine plant can
+    /// run an offset attachment.
+    pub cable_attachment: nalgebra::Vector3<f64>,
 }
 
 /// Link i of the cable: a massless rod of length lᵢ with a point mass mᵢ at its outboard
@@ -48,6 +52,13 @@ pub struct CableLink {
     /// (DESIGN.md §4). Inertia about the link axis never matters: the joints transmit no
     /// torque about it, so a link that starts without spin keeps none.
     pub inertia: f64,
+    /// Moment of inertia about the link axis, kg m². Irrelevant to the dynamics of a
+    /// link without spin; engines need it positive.
+    pub axial_inertia: f64,
+    /// Distance of the link's centre of mass from its inboard joint along the link, m.
+    /// The thesis puts the point mass at the outboard end (= `length`); only the engine
+    /// plant can run any other value.
+    pub center_of_mass: f64,
 }
 
 /// One quadrotor with a cable of n ≥ 0 links hanging from its centre of mass.
@@ -71,6 +82,7 @@ impl VehicleModel {
                 mass,
                 inertia,
                 rotors: None,
+                cable_attachment: nalgebra::Vector3::zeros(),
             },
             cable: Vec::new(),
         }
@@ -92,6 +104,8 @@ impl VehicleModel {
                 mass,
                 length,
                 inertia: 0.0,
+                axial_inertia: 0.0,
+                center_of_mass: length,
             })
             .collect();
         self
@@ -110,6 +124,30 @@ impl VehicleModel {
     /// The thrust that holds the whole vehicle at rest, hanging straight: M₀₀ g, N.
     pub fn hover_thrust(&self) -> f64 {
         self.total_mass() * GRAVITY
+    }
+
+    /// Why the analytic plant (thesis Ch. 2–3) cannot represent this model, if it cannot:
+    /// it needs the cable attached at the centre of mass and every link's mass at its
+    /// outboard end. `None` when it can.
+    pub fn analytic_limitation(&self) -> Option<String> {
+        let a = self.quadrotor.cable_attachment;
+        if !self.cable.is_empty() && a.norm() > 0.0 {
+            return Some(format!(
+                "{}: the cable is attached at [{}, {}, {}] m from the centre of mass; the \
+                 analytic plant (Prop. 3.1) needs it at the centre of mass",
+                self.quadrotor.name, a.x, a.y, a.z
+            ));
+        }
+        for l in &self.cable {
+            if (l.center_of_mass - l.length).abs() > 1e-12 * l.length {
+                return Some(format!(
+                    "{}: centre of mass {} m from the inboard joint, not at the outboard end \
+                     ({} m); the analytic plant models each link as a point mass at its end",
+                    l.name, l.center_of_mass, l.length
+                ));
+            }
+        }
+        None
     }
 
     /// Checks that every number can be simulated. Every plant calls this once.
@@ -140,10 +178,24 @@ impl VehicleModel {
         for l in &self.cable {
             positive(&l.name, "mass", l.mass)?;
             positive(&l.name, "length", l.length)?;
-            if !l.inertia.is_finite() || l.inertia < 0.0 {
-                return Err(ModelError::BadInertia {
+            for (what, j) in [("perpendicular", l.inertia), ("axial", l.axial_inertia)] {
+                if !j.is_finite() || j < 0.0 {
+                    return Err(ModelError::BadInertia {
+                        element: l.name.clone(),
+                        problem: format!("{what} moment must be finite and non-negative, got {j}"),
+                    });
+                }
+            }
+            if !l.center_of_mass.is_finite()
+                || l.center_of_mass < 0.0
+                || l.center_of_mass > l.length * (1.0 + 1e-12)
+            {
+                return Err(ModelError::Invalid {
                     element: l.name.clone(),
-                    problem: format!("must be finite and non-negative, got {}", l.inertia),
+                    problem: format!(
+                        "centre of mass at {} m from the inboard joint is outside the link (length {} m)",
+                        l.center_of_mass, l.length
+                    ),
                 });
             }
         }

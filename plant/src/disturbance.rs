@@ -6,6 +6,9 @@ use slung_geometry::Vec3;
 
 use crate::State;
 
+/// A state-dependent regressor function W(state) ∈ ℝ^{3×P}.
+pub type RegressorFn = Arc<dyn Fn(&State) -> DMatrix<f64> + Send + Sync>;
+
 /// A known regressor W(x, v, R, Ω) ∈ ℝ^{3×P} of the thesis' structured uncertainty
 /// W θ (Ch. 2 eqs. EL2, EL4). The controllers know W and estimate θ.
 #[derive(Clone)]
@@ -14,7 +17,7 @@ pub enum Regressor {
     /// examples use, and what Ch. 3's Δ_x, Δ_R are.
     Identity,
     /// Any state-dependent W; the closure must return a 3×P matrix.
-    Custom(Arc<dyn Fn(&State) -> DMatrix<f64> + Send + Sync>),
+    Custom(RegressorFn),
 }
 
 impl fmt::Debug for Regressor {

@@ -11,7 +11,7 @@ mod input;
 mod plant_trait;
 mod state;
 
-pub use disturbance::{Disturbance, Regressor};
+pub use disturbance::{Disturbance, Regressor, RegressorFn};
 pub use error::PlantError;
 pub use input::Input;
 pub use plant_trait::Plant;

@@ -1,0 +1,42 @@
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+/// Every failure the harness reports to a user: each names the file, and where it can the
+/// key or element, and the problem.
+#[derive(Debug, Error)]
+pub enum HarnessError {
+    /// A file could not be read or written.
+    #[error("{path}: {what}: {source}")]
+    Io {
+        path: PathBuf,
+        what: &'static str,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A scenario that does not parse or does not make sense.
+    #[error("{path}: {message}")]
+    Scenario { path: PathBuf, message: String },
+    /// A model that cannot be loaded or simulated.
+    #[error("{path}: {message}")]
+    Model { path: PathBuf, message: String },
+    /// A plant that could not be built or stepped.
+    #[error("{0}")]
+    Plant(#[from] slung_plant::PlantError),
+    /// A controller failure.
+    #[error("{0}")]
+    Control(#[from] slung_controllers::ControlError),
+    /// Anything else, said plainly.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl HarnessError {
+    /// A scenario error for `path`.
+    pub fn scenario(path: &std::path::Path, message: impl Into<String>) -> Self {
+        Self::Scenario {
+            path: path.to_path_buf(),
+            message: message.into(),
+        }
+    }
+}

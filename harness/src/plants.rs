@@ -1,0 +1,40 @@
+//! Building a plant of either kind for a scenario.
+
+use slung_analytic::AnalyticPlant;
+use slung_plant::{Plant, PlantError};
+
+use crate::scenario::Scenario;
+
+/// Which plant simulates a scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlantKind {
+    /// The thesis' Euler–Lagrange equations integrated on the manifold (RKMK4).
+    Analytic,
+    /// The rapier multibody engine (rapier3d-f64).
+    Rapier,
+}
+
+impl PlantKind {
+    /// Its name in traces and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantKind::Analytic => "analytic",
+            PlantKind::Rapier => "rapier",
+        }
+    }
+}
+
+/// A plant of `kind` for `scenario`, at its initial state.
+pub fn build(kind: PlantKind, scenario: &Scenario) -> Result<Box<dyn Plant>, PlantError> {
+    match kind {
+        PlantKind::Analytic => Ok(Box::new(AnalyticPlant::new(
+            scenario.model.clone(),
+            scenario.initial.clone(),
+            scenario.disturbance(),
+            scenario.analytic,
+        )?)),
+        PlantKind::Rapier => Err(PlantError::Unsupported(
+            "the rapier plant is not available in this build".into(),
+        )),
+    }
+}

@@ -1,0 +1,591 @@
+//! Scenario files (TOML): what to simulate, from where, under which inputs, for how long.
+//!
+//! The format is documented in `docs/scenario-format.md`. Every table rejects unknown
+//! keys; every number is checked finite; the resolved [`Scenario`] holds only values that
+//! a plant accepts.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Matrix3;
+use serde::Deserialize;
+use slung_analytic::{AnalyticOptions, Solver};
+use slung_controllers::{OpenLoopSchedule, ScheduleSegment};
+use slung_geometry::{exp_so3, Vec3};
+use slung_models::{CableLink, Quadrotor, Rotors, VehicleModel};
+use slung_plant::{Disturbance, Input, LinkState, RigidBodyState, State};
+
+use crate::HarnessError;
+
+/// Distance from SO(3) / S² / tangency that an initial state may have, from decimal
+/// round-off in the file.
+pub const INITIAL_STATE_TOLERANCE: f64 = 1e-9;
+
+// ---------------------------------------------------------------------------------
+// The file as written.
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    name: Option<String>,
+    description: Option<String>,
+    /// s
+    duration: f64,
+    /// s
+    control_step: f64,
+    /// s; default: every control step.
+    output_step: Option<f64>,
+    model: ModelSection,
+    #[serde(default)]
+    initial: InitialSection,
+    #[serde(default)]
+    disturbance: DisturbanceSection,
+    input: Option<InputSection>,
+    #[serde(default)]
+    plant: PlantSection,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelSection {
+    /// A URDF file, relative to the scenario file.
+    file: Option<PathBuf>,
+    name: Option<String>,
+    quadrotor: Option<QuadrotorSection>,
+    #[serde(default)]
+    cable: Vec<LinkSection>,
+    uniform_cable: Option<UniformCableSection>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct QuadrotorSection {
+    name: Option<String>,
+    mass: f64,
+    inertia: Option<[[f64; 3]; 3]>,
+    inertia_diagonal: Option<[f64; 3]>,
+    rotors: Option<Rotors>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkSection {
+    name: Option<String>,
+    mass: f64,
+    length: f64,
+    #[serde(default)]
+    inertia: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UniformCableSection {
+    links: usize,
+    mass: f64,
+    length: f64,
+    #[serde(default)]
+    inertia: f64,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InitialSection {
+    x: Option<[f64; 3]>,
+    v: Option<[f64; 3]>,
+    #[serde(rename = "R")]
+    r: Option<[[f64; 3]; 3]>,
+    rotation_vector: Option<[f64; 3]>,
+    #[serde(rename = "Omega")]
+    omega: Option<[f64; 3]>,
+    #[serde(default)]
+    links: Vec<InitialLink>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InitialLink {
+    q: [f64; 3],
+    #[serde(default)]
+    omega: [f64; 3],
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DisturbanceSection {
+    delta_x: Option<[f64; 3]>,
+    #[serde(rename = "delta_R")]
+    delta_r: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InputSection {
+    segments: Vec<SegmentSection>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SegmentSection {
+    #[serde(default)]
+    start: f64,
+    f: Thrust,
+    #[serde(rename = "M", default)]
+    moment: [f64; 3],
+}
+
+/// A thrust value: newtons, or "hover" for the total weight M₀₀ g.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum Thrust {
+    Newtons(f64),
+    Named(String),
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlantSection {
+    #[serde(default)]
+    analytic: AnalyticSection,
+    #[serde(default)]
+    rapier: RapierOptions,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AnalyticSection {
+    substeps: Option<usize>,
+    solver: Option<String>,
+}
+
+/// Options of the rapier engine plant (`[plant.rapier]`).
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RapierOptions {
+    /// Engine steps per control step, ≥ 1.
+    #[serde(default = "default_rapier_substeps")]
+    pub substeps: usize,
+    /// Perpendicular (and axial) moment of inertia the engine gives a cable link whose
+    /// model inertia is zero, kg m² (DESIGN.md §4: a point mass needs a small positive
+    /// inertia in any engine).
+    #[serde(default = "default_link_inertia")]
+    pub link_inertia: f64,
+}
+
+fn default_rapier_substeps() -> usize {
+    1
+}
+
+fn default_link_inertia() -> f64 {
+    1e-7
+}
+
+impl Default for RapierOptions {
+    fn default() -> Self {
+        Self {
+            substeps: default_rapier_substeps(),
+            link_inertia: default_link_inertia(),
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// The scenario as resolved.
+
+/// What drives the vehicle.
+#[derive(Clone, Debug)]
+pub enum ControlSpec {
+    /// A piecewise-constant input schedule.
+    OpenLoop(OpenLoopSchedule),
+}
+
+/// A scenario ready to run: every value checked.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Its name (file stem unless given).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The vehicle.
+    pub model: VehicleModel,
+    /// Where the model came from: a URDF path, or "inline".
+    pub model_source: String,
+    /// The state at t = 0.
+    pub initial: State,
+    /// Δ_x (inertial, N) and Δ_R (body, N m).
+    pub delta_x: Vec3,
+    /// Δ_R, N m, body frame.
+    pub delta_r: Vec3,
+    /// The controller or schedule.
+    pub control: ControlSpec,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Control step (the input hold), s.
+    pub control_step: f64,
+    /// Number of control steps.
+    pub steps: usize,
+    /// A trace row every this many control steps.
+    pub output_every: usize,
+    /// Analytic plant options.
+    pub analytic: AnalyticOptions,
+    /// Engine plant options.
+    pub rapier: RapierOptions,
+}
+
+impl Scenario {
+    /// The disturbance as the plants take it.
+    pub fn disturbance(&self) -> Disturbance {
+        Disturbance::fixed(self.delta_x, self.delta_r)
+    }
+
+    /// Reads and checks the scenario at `path`.
+    pub fn load(path: &Path) -> Result<Self, HarnessError> {
+        let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Io {
+            path: path.to_path_buf(),
+            what: "cannot read the scenario",
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses scenario text; `path` names it in errors and anchors relative model paths.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, HarnessError> {
+        let err = |m: String| HarnessError::scenario(path, m);
+        let file: ScenarioFile = toml::from_str(text).map_err(|e| err(toml_message(&e)))?;
+
+        finite("duration", file.duration).map_err(&err)?;
+        finite("control_step", file.control_step).map_err(&err)?;
+        if file.duration <= 0.0 {
+            return Err(err(format!(
+                "duration must be positive, got {}",
+                file.duration
+            )));
+        }
+        if file.control_step <= 0.0 {
+            return Err(err(format!(
+                "control_step must be positive, got {}",
+                file.control_step
+            )));
+        }
+        let steps = grid_count(file.duration, file.control_step).ok_or_else(|| {
+            err(format!(
+                "duration {} s is not a whole number of control steps of {} s",
+                file.duration, file.control_step
+            ))
+        })?;
+        let output_every = match file.output_step {
+            None => 1,
+            Some(o) => {
+                finite("output_step", o).map_err(&err)?;
+                if o <= 0.0 {
+                    return Err(err(format!("output_step must be positive, got {o}")));
+                }
+                grid_count(o, file.control_step).ok_or_else(|| {
+                    err(format!(
+                        "output_step {o} s is not a whole number of control steps of {} s",
+                        file.control_step
+                    ))
+                })?
+            }
+        };
+
+        let (model, model_source) = resolve_model(&file.model, path)?;
+        model.validate().map_err(|e| err(format!("[model] {e}")))?;
+
+        let initial = resolve_initial(&file.initial, &model).map_err(&err)?;
+        initial
+            .check(&model, INITIAL_STATE_TOLERANCE)
+            .map_err(|e| err(format!("[initial] {e}")))?;
+
+        let delta_x = vec3("disturbance.delta_x", file.disturbance.delta_x).map_err(&err)?;
+        let delta_r = vec3("disturbance.delta_R", file.disturbance.delta_r).map_err(&err)?;
+
+        let input = file.input.as_ref().ok_or_else(|| {
+            err("no [input] schedule: an open-loop scenario needs [[input.segments]]".into())
+        })?;
+        let schedule = resolve_schedule(input, &model, file.control_step).map_err(&err)?;
+
+        let mut analytic = AnalyticOptions::default();
+        if let Some(s) = file.plant.analytic.substeps {
+            if s == 0 {
+                return Err(err("plant.analytic.substeps must be at least 1".into()));
+            }
+            analytic.substeps = s;
+        }
+        if let Some(s) = &file.plant.analytic.solver {
+            analytic.solver = s
+                .parse::<Solver>()
+                .map_err(|e| err(format!("plant.analytic.solver: {e}")))?;
+        }
+        let rapier = file.plant.rapier;
+        if rapier.substeps == 0 {
+            return Err(err("plant.rapier.substeps must be at least 1".into()));
+        }
+        if !(rapier.link_inertia.is_finite() && rapier.link_inertia > 0.0) {
+            return Err(err(format!(
+                "plant.rapier.link_inertia must be finite and positive, got {}",
+                rapier.link_inertia
+            )));
+        }
+
+        let name = file.name.clone().unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scenario".into())
+        });
+        Ok(Self {
+            path: path.to_path_buf(),
+            name,
+            description: file.description.unwrap_or_default(),
+            model,
+            model_source,
+            initial,
+            delta_x,
+            delta_r,
+            control: ControlSpec::OpenLoop(schedule),
+            duration: file.duration,
+            control_step: file.control_step,
+            steps,
+            output_every,
+            analytic,
+            rapier,
+        })
+    }
+}
+
+/// toml's message: it names the line, the column and the key.
+fn toml_message(e: &toml::de::Error) -> String {
+    e.to_string().trim_end().to_string()
+}
+
+/// `a / b` as a whole number when it is one (to 1e-9 relative).
+fn grid_count(a: f64, b: f64) -> Option<usize> {
+    let r = a / b;
+    let n = r.round();
+    if n >= 1.0 && (r - n).abs() <= 1e-9 * n.max(1.0) {
+        Some(n as usize)
+    } else {
+        None
+    }
+}
+
+fn finite(key: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{key} must be a finite number, got {v}"))
+    }
+}
+
+fn vec3(key: &str, v: Option<[f64; 3]>) -> Result<Vec3, String> {
+    let v = v.unwrap_or([0.0; 3]);
+    for (i, c) in v.iter().enumerate() {
+        finite(&format!("{key}[{i}]"), *c)?;
+    }
+    Ok(Vec3::new(v[0], v[1], v[2]))
+}
+
+fn mat3(key: &str, m: [[f64; 3]; 3]) -> Result<Matrix3<f64>, String> {
+    for (i, row) in m.iter().enumerate() {
+        for (j, c) in row.iter().enumerate() {
+            finite(&format!("{key}[{i}][{j}]"), *c)?;
+        }
+    }
+    // Rows as written (DESIGN.md §2: row-major in files).
+    Ok(Matrix3::from_fn(|i, j| m[i][j]))
+}
+
+fn resolve_model(
+    m: &ModelSection,
+    scenario: &Path,
+) -> Result<(VehicleModel, String), HarnessError> {
+    let err = |s: String| HarnessError::scenario(scenario, s);
+    if let Some(file) = &m.file {
+        if m.quadrotor.is_some() || !m.cable.is_empty() || m.uniform_cable.is_some() {
+            return Err(err(
+                "[model] gives both a file and inline parameters; use one".into(),
+            ));
+        }
+        let full = scenario
+            .parent()
+            .map(|d| d.join(file))
+            .unwrap_or_else(|| file.clone());
+        let model = slung_models::load_urdf(&full).map_err(|e| HarnessError::Model {
+            path: full.clone(),
+            message: e.to_string(),
+        })?;
+        return Ok((model, full.display().to_string()));
+    }
+    let q = m.quadrotor.as_ref().ok_or_else(|| {
+        err("[model] needs either file = \"….urdf\" or a [model.quadrotor] table".into())
+    })?;
+    finite("model.quadrotor.mass", q.mass).map_err(&err)?;
+    let inertia = match (q.inertia, q.inertia_diagonal) {
+        (Some(_), Some(_)) => {
+            return Err(err(
+                "[model.quadrotor] gives both inertia and inertia_diagonal; use one".into(),
+            ))
+        }
+        (Some(j), None) => mat3("model.quadrotor.inertia", j).map_err(&err)?,
+        (None, Some(d)) => Matrix3::from_diagonal(
+            &vec3("model.quadrotor.inertia_diagonal", Some(d)).map_err(&err)?,
+        ),
+        (None, None) => {
+            return Err(err(
+                "[model.quadrotor] needs inertia (3×3, kg m²) or inertia_diagonal".into(),
+            ))
+        }
+    };
+    let name = q.name.clone().unwrap_or_else(|| "quadrotor".into());
+    let quadrotor = Quadrotor {
+        name: name.clone(),
+        mass: q.mass,
+        inertia,
+        rotors: q.rotors.clone(),
+        cable_attachment: Vec3::zeros(),
+    };
+    let mut links: Vec<(Option<String>, f64, f64, f64)> = m
+        .cable
+        .iter()
+        .map(|l| (l.name.clone(), l.mass, l.length, l.inertia))
+        .collect();
+    if let Some(u) = &m.uniform_cable {
+        if !links.is_empty() {
+            return Err(err(
+                "[model] gives both [[model.cable]] and [model.uniform_cable]; use one".into(),
+            ));
+        }
+        if u.links == 0 {
+            return Err(err("model.uniform_cable.links must be at least 1".into()));
+        }
+        links = vec![(None, u.mass, u.length, u.inertia); u.links];
+    }
+    let n = links.len();
+    let cable = links
+        .into_iter()
+        .enumerate()
+        .map(|(i, (nm, mass, length, inertia))| {
+            for (k, v) in [("mass", mass), ("length", length), ("inertia", inertia)] {
+                finite(&format!("model.cable[{i}].{k}"), v)?;
+            }
+            Ok(CableLink {
+                name: nm.unwrap_or_else(|| {
+                    if i + 1 == n {
+                        "payload".into()
+                    } else {
+                        format!("link{}", i + 1)
+                    }
+                }),
+                mass,
+                length,
+                inertia,
+                axial_inertia: inertia,
+                center_of_mass: length,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()
+        .map_err(&err)?;
+    let model = VehicleModel {
+        name: m.name.clone().unwrap_or_else(|| name.clone()),
+        quadrotor,
+        cable,
+    };
+    Ok((model, "inline".into()))
+}
+
+fn resolve_initial(s: &InitialSection, model: &VehicleModel) -> Result<State, String> {
+    let r = match (s.r, s.rotation_vector) {
+        (Some(_), Some(_)) => {
+            return Err("[initial] gives both R and rotation_vector; use one".into())
+        }
+        (Some(r), None) => mat3("initial.R", r)?,
+        (None, Some(v)) => exp_so3(&vec3("initial.rotation_vector", Some(v))?),
+        (None, None) => Matrix3::identity(),
+    };
+    let body = RigidBodyState {
+        x: vec3("initial.x", s.x)?,
+        v: vec3("initial.v", s.v)?,
+        r,
+        omega: vec3("initial.Omega", s.omega)?,
+    };
+    let n = model.link_count();
+    let links = if s.links.is_empty() {
+        vec![
+            LinkState {
+                q: Vec3::z(),
+                omega: Vec3::zeros()
+            };
+            n
+        ]
+    } else {
+        if s.links.len() != n {
+            return Err(format!(
+                "[[initial.links]] has {} entries but the model has {n} cable links",
+                s.links.len()
+            ));
+        }
+        s.links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                Ok(LinkState {
+                    q: vec3(&format!("initial.links[{i}].q"), Some(l.q))?,
+                    omega: vec3(&format!("initial.links[{i}].omega"), Some(l.omega))?,
+                })
+            })
+            .collect::<Result<Vec<_>, String>>()?
+    };
+    Ok(State {
+        t: 0.0,
+        body,
+        links,
+    })
+}
+
+fn resolve_schedule(
+    s: &InputSection,
+    model: &VehicleModel,
+    control_step: f64,
+) -> Result<OpenLoopSchedule, String> {
+    if s.segments.is_empty() {
+        return Err("[input] needs at least one [[input.segments]]".into());
+    }
+    let mut segs = Vec::new();
+    for (i, seg) in s.segments.iter().enumerate() {
+        let key = format!("input.segments[{i}]");
+        finite(&format!("{key}.start"), seg.start)?;
+        if seg.start < 0.0 {
+            return Err(format!(
+                "{key}.start must not be negative, got {}",
+                seg.start
+            ));
+        }
+        if seg.start > 0.0 && grid_count(seg.start, control_step).is_none() {
+            return Err(format!(
+                "{key}.start = {} s is not on the control grid (a multiple of {} s): the \
+                 input is held constant over each control step",
+                seg.start, control_step
+            ));
+        }
+        let f = match &seg.f {
+            Thrust::Newtons(f) => {
+                finite(&format!("{key}.f"), *f)?;
+                *f
+            }
+            Thrust::Named(n) if n == "hover" => model.hover_thrust(),
+            Thrust::Named(n) => {
+                return Err(format!(
+                    "{key}.f = \"{n}\": expected a number (N) or \"hover\""
+                ))
+            }
+        };
+        segs.push(ScheduleSegment {
+            start: seg.start,
+            input: Input {
+                f,
+                moment: vec3(&format!("{key}.M"), Some(seg.moment))?,
+            },
+        });
+    }
+    OpenLoopSchedule::new(segs)
+}
