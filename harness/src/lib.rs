@@ -8,5 +8,7 @@ pub mod run;
 pub mod run_record;
 pub mod scenario;
 pub mod trace;
+pub mod trace_diff;
+pub mod trace_read;
 
 pub use error::HarnessError;

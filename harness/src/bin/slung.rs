@@ -1,16 +1,18 @@
-//! The `slung` binary: parses arguments, runs the command, reports errors on stderr with
-//! a non-zero exit and never a panic on bad input.
+//! The `slung` binary: parses arguments, runs the command, reports errors on stderr and
+//! never panics on bad input. Exit 0: done and passed; 1: a check or comparison failed;
+//! 2: an error.
 
 use clap::Parser;
-use slung_harness::cli::{execute, Cli};
+use slung_harness::cli::{execute, Cli, Verdict};
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     match execute(cli) {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+        Ok(Verdict::Pass) => std::process::ExitCode::SUCCESS,
+        Ok(Verdict::Fail) => std::process::ExitCode::from(1),
         Err(e) => {
             eprintln!("error: {e}");
-            std::process::ExitCode::from(1)
+            std::process::ExitCode::from(2)
         }
     }
 }
