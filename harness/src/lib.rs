@@ -7,6 +7,7 @@ pub mod plants;
 pub mod run;
 pub mod run_record;
 pub mod scenario;
+pub mod summary;
 pub mod trace;
 pub mod trace_diff;
 pub mod trace_read;
