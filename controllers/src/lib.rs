@@ -1,9 +1,49 @@
 //! Controllers: pure functions of their parameters, their own state (integrals, adaptive
 //! estimates), the measured state and time, acting on any [`Plant`](slung_plant::Plant)
 //! through [`Controller`].
+//!
+//! * [`ControlLaw`] is the pure form, [`Integrated`] the stateful wrapper that implements
+//!   [`Controller`] and advances the law's own state in step with the plant (module
+//!   [`law`]).
+//! * Thesis Ch. 2: [`GeometricController`] (attitude and position flight modes with
+//!   adaptive terms, [`FlightPlan`]), built on [`attitude_moment`],
+//!   [`translational_command`] and [`attitude_from_thrust`].
+//! * Thesis Ch. 3: [`FlexibleCableController`] on the linearisation
+//!   [`CableLinearization`] (Prop. 3.2) with [`CableGains`] (printed or LQR).
+//! * [`RotorMixer`]: (f, M) ↔ rotor thrusts and per-rotor saturation.
+//! * [`gain_design`]: Lyapunov, Riccati/LQR, controllability; [`stability`]: the
+//!   conditions of Props. 2.2 and 2.3.
+//!
+//! The equations as implemented and every deviation from the printed thesis are in
+//! `docs/controllers.md`.
 
+pub mod attitude;
+pub mod attitude_command;
+pub mod cable;
+pub mod cable_gains;
 mod controller;
+pub mod flight_modes;
+pub mod gain_design;
+mod gains;
+pub mod geometric;
+pub mod law;
+pub mod linearization;
+pub mod mixer;
 mod open_loop;
+pub mod position;
+pub mod reference;
+pub mod stability;
 
+pub use attitude::{attitude_moment, AttitudeGains, AttitudeOutput, Feedforward};
+pub use attitude_command::{attitude_from_thrust, AttitudeCommand, CommandError, Jet};
+pub use cable::{CableAttitudeGains, CableState, FlexibleCableController, PositionIntegral};
+pub use cable_gains::{CableGains, LinkBlock, LqrWeights};
 pub use controller::{ControlError, Controller};
+pub use flight_modes::{FlightMode, FlightPlan, Phase, SwitchCondition, ThrustPolicy};
+pub use gains::Gain;
+pub use geometric::{AdaptiveGains, GeometricController, GeometricState};
+pub use law::{ControlLaw, Diagnostics, Integrated, LawOutput, StepRecord};
+pub use linearization::CableLinearization;
+pub use mixer::{RotorMixer, Saturated};
 pub use open_loop::{OpenLoopSchedule, ScheduleSegment};
+pub use position::{translational_command, AdaptiveLawX, PositionGains, TranslationalCommand};

@@ -1,0 +1,170 @@
+//! The linearised cable model of Prop. 3.2 in closed form.
+//!
+//! About the hanging equilibrium (x = x_d, qᵢ = e₃, ωᵢ = 0, thrust u* = −M₀₀ g e₃) with
+//! δqᵢ = ξᵢ × e₃, ξᵢ ⊥ e₃, the state is 𝐱 = (δx, Cᵀξ₁, …, Cᵀξₙ) ∈ ℝ^{3+2n}, C = [e₁ e₂],
+//! and the simplified dynamics (the thrust replaced by a free force u, eq. `xddot_sim`)
+//! linearise to 𝐌 𝐱̈ + 𝐆 𝐱 = 𝐁 δu, δu = u − u* = u + M₀₀ g e₃ (eq. `Lin`):
+//!
+//! * 𝐌_xx = M₀₀ I₃, 𝐌_xq,i = −M₀ᵢ ê₃ C, 𝐌_qx = 𝐌_xqᵀ, 𝐌_qq,ij = Mᵢⱼ I₂ (+ jᵢ I₂ on the
+//!   diagonal when the link has a perpendicular inertia jᵢ — zero in the thesis);
+//! * 𝐆 = diag(0₃, (Σ_{a≥i} m_a) g lᵢ I₂);
+//! * 𝐁 = [I₃; 0].
+//!
+//! Derivation (docs/controllers.md §4): δqᵢ = −ê₃C𝐱ᵢ and δωᵢ = C𝐱̇ᵢ; the x-row of ELwm
+//! gives M₀₀δẍ − Σ M₀ⱼ ê₃ C 𝐱̈ⱼ = δu; the qᵢ-row, projected with Cᵀ, gives
+//! M₀ᵢ Cᵀê₃ δẍ + Σⱼ Mᵢⱼ 𝐱̈ⱼ = −(Σ_{a≥i} m_a) g lᵢ 𝐱ᵢ (from q̂ᵢ e₃ → δqᵢ × e₃ = −ξᵢ), and
+//! Cᵀê₃ = (−ê₃C)ᵀ makes 𝐌 symmetric. This matches the printed matrices; the printed
+//! definition δu = u − M₀₀ g e₃ (eq. `delxLin`) has the wrong sign, see docs.
+
+use nalgebra::{DMatrix, DVector, Matrix3x2};
+use slung_geometry::{hat, Vec3};
+use slung_models::{VehicleModel, GRAVITY};
+use slung_plant::State;
+
+/// 𝐌, 𝐆, 𝐁 of Prop. 3.2 for one vehicle, with the first-order forms built on them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CableLinearization {
+    /// Number of links n.
+    pub n: usize,
+    /// M₀₀ = m + Σ mᵢ, kg.
+    pub total_mass: f64,
+    /// 𝐌 ∈ ℝ^{(3+2n)×(3+2n)}, symmetric positive definite.
+    pub m: DMatrix<f64>,
+    /// 𝐆 ∈ ℝ^{(3+2n)×(3+2n)}, diagonal.
+    pub g: DMatrix<f64>,
+    /// 𝐁 ∈ ℝ^{(3+2n)×3}.
+    pub b: DMatrix<f64>,
+    /// 𝐌⁻¹.
+    pub m_inv: DMatrix<f64>,
+}
+
+/// −ê₃C = [[0, 1], [−1, 0], [0, 0]]: maps Cᵀξ to the deflection δq = ξ × e₃.
+pub fn deflection_map() -> Matrix3x2<f64> {
+    let c = Matrix3x2::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+    -hat(&Vec3::z()) * c
+}
+
+impl CableLinearization {
+    /// The linearisation of `model` (n ≥ 0 links; n = 0 gives the bare quadrotor).
+    pub fn new(model: &VehicleModel) -> Self {
+        let n = model.link_count();
+        let dim = 3 + 2 * n;
+        let mut hanging = vec![0.0; n];
+        let mut acc = 0.0;
+        for i in (0..n).rev() {
+            acc += model.cable[i].mass;
+            hanging[i] = acc;
+        }
+        let l: Vec<f64> = model.cable.iter().map(|c| c.length).collect();
+        let m00 = model.total_mass();
+        let nmap = deflection_map();
+        let mut m = DMatrix::<f64>::zeros(dim, dim);
+        for k in 0..3 {
+            m[(k, k)] = m00;
+        }
+        for i in 0..n {
+            let m0i = hanging[i] * l[i];
+            // 𝐌_xq,i = −M₀ᵢ ê₃ C = M₀ᵢ · deflection_map.
+            for r in 0..3 {
+                for c in 0..2 {
+                    m[(r, 3 + 2 * i + c)] = m0i * nmap[(r, c)];
+                    m[(3 + 2 * i + c, r)] = m0i * nmap[(r, c)];
+                }
+            }
+            for j in 0..n {
+                let mij = hanging[i.max(j)] * l[i] * l[j];
+                for c in 0..2 {
+                    m[(3 + 2 * i + c, 3 + 2 * j + c)] = mij;
+                }
+            }
+            for c in 0..2 {
+                m[(3 + 2 * i + c, 3 + 2 * i + c)] += model.cable[i].inertia;
+            }
+        }
+        let mut g = DMatrix::<f64>::zeros(dim, dim);
+        for i in 0..n {
+            for c in 0..2 {
+                g[(3 + 2 * i + c, 3 + 2 * i + c)] = hanging[i] * GRAVITY * l[i];
+            }
+        }
+        let mut b = DMatrix::<f64>::zeros(dim, 3);
+        for k in 0..3 {
+            b[(k, k)] = 1.0;
+        }
+        let m_inv = m
+            .clone()
+            .cholesky()
+            .map(|c| c.inverse())
+            .unwrap_or_else(|| DMatrix::from_element(dim, dim, f64::NAN));
+        Self {
+            n,
+            total_mass: m00,
+            m,
+            g,
+            b,
+            m_inv,
+        }
+    }
+
+    /// dim 𝐱 = 3 + 2n.
+    pub fn dim(&self) -> usize {
+        3 + 2 * self.n
+    }
+
+    /// The open loop ż₁ = A z₁ + B_u δu on z₁ = (𝐱, 𝐱̇): A = [0, I; −𝐌⁻¹𝐆, 0],
+    /// B_u = [0; 𝐌⁻¹𝐁].
+    pub fn state_space(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let d = self.dim();
+        let mut a = DMatrix::<f64>::zeros(2 * d, 2 * d);
+        a.view_mut((0, d), (d, d))
+            .copy_from(&DMatrix::identity(d, d));
+        a.view_mut((d, 0), (d, d))
+            .copy_from(&(-&self.m_inv * &self.g));
+        let mut bu = DMatrix::<f64>::zeros(2 * d, 3);
+        bu.view_mut((d, 0), (d, 3))
+            .copy_from(&(&self.m_inv * &self.b));
+        (a, bu)
+    }
+
+    /// 𝔹 = [0; 𝐌⁻¹] ∈ ℝ^{(4n+6)×(2n+3)}, the input matrix of generalised forces.
+    pub fn force_input(&self) -> DMatrix<f64> {
+        let d = self.dim();
+        let mut bb = DMatrix::<f64>::zeros(2 * d, d);
+        bb.view_mut((d, 0), (d, d)).copy_from(&self.m_inv);
+        bb
+    }
+
+    /// 𝔸 = [0, I; −𝐌⁻¹(𝐆 + 𝐁K_x), −𝐌⁻¹𝐁K_ẋ]: the closed loop under δu = −K_x𝐱 − K_ẋ𝐱̇.
+    pub fn closed_loop(&self, kx: &DMatrix<f64>, kxdot: &DMatrix<f64>) -> DMatrix<f64> {
+        let d = self.dim();
+        let mut a = DMatrix::<f64>::zeros(2 * d, 2 * d);
+        a.view_mut((0, d), (d, d))
+            .copy_from(&DMatrix::identity(d, d));
+        a.view_mut((d, 0), (d, d))
+            .copy_from(&(-&self.m_inv * (&self.g + &self.b * kx)));
+        a.view_mut((d, d), (d, d))
+            .copy_from(&(-&self.m_inv * &self.b * kxdot));
+        a
+    }
+
+    /// The coordinates z₁ = (𝐱, 𝐱̇) of a measured state about the hover point `x_d`, as the
+    /// controller uses them (eq. `delu`): 𝐱 = (x − x_d, Cᵀ(e₃ × q₁), …),
+    /// 𝐱̇ = (v, Cᵀω₁, …). To first order Cᵀ(e₃ × qᵢ) = Cᵀξᵢ and Cᵀωᵢ = Cᵀξ̇ᵢ.
+    pub fn coordinates(&self, state: &State, x_d: &Vec3) -> DVector<f64> {
+        let d = self.dim();
+        let mut z = DVector::<f64>::zeros(2 * d);
+        let dx = state.body.x - x_d;
+        for k in 0..3 {
+            z[k] = dx[k];
+            z[d + k] = state.body.v[k];
+        }
+        for (i, l) in state.links.iter().enumerate().take(self.n) {
+            // e₃ × q = (−q_y, q_x, 0).
+            z[3 + 2 * i] = -l.q.y;
+            z[3 + 2 * i + 1] = l.q.x;
+            z[d + 3 + 2 * i] = l.omega.x;
+            z[d + 3 + 2 * i + 1] = l.omega.y;
+        }
+        z
+    }
+}
