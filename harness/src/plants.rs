@@ -1,6 +1,7 @@
 //! Building a plant of either kind for a scenario.
 
 use slung_analytic::AnalyticPlant;
+use slung_engine::{EngineOptions, RapierPlant};
 use slung_plant::{Plant, PlantError};
 
 use crate::scenario::Scenario;
@@ -33,8 +34,24 @@ pub fn build(kind: PlantKind, scenario: &Scenario) -> Result<Box<dyn Plant>, Pla
             scenario.disturbance(),
             scenario.analytic,
         )?)),
-        PlantKind::Rapier => Err(PlantError::Unsupported(
-            "the rapier plant is not available in this build".into(),
-        )),
+        PlantKind::Rapier => Ok(Box::new(RapierPlant::new(
+            scenario.model.clone(),
+            scenario.initial.clone(),
+            scenario.disturbance(),
+            EngineOptions {
+                substeps: scenario.rapier.substeps,
+                link_inertia: scenario.rapier.link_inertia,
+            },
+        )?)),
     }
+}
+
+/// The model the engine plant actually simulates (its small inertia given to point-mass
+/// links, DESIGN.md §4), by the engine's own rule. The analytic plant run on this model
+/// simulates the same system as the engine; cross-validation compares them so.
+pub fn engine_equivalent_model(
+    model: &slung_models::VehicleModel,
+    options: &crate::scenario::RapierOptions,
+) -> slung_models::VehicleModel {
+    slung_engine::engine_equivalent_model(model, options.link_inertia)
 }

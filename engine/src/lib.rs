@@ -1,0 +1,41 @@
+//! The engine plant: the slung-load vehicle simulated by rapier (`rapier3d-f64`), the
+//! independent second opinion against which the analytic plant is cross-validated
+//! (DESIGN.md §1, §5).
+//!
+//! The whole vehicle is one rapier multibody tree in reduced coordinates: the quadrotor is
+//! the free-floating root, each cable link a rigid body joined to its parent by a
+//! spherical multibody joint (DESIGN.md §4). Everything the plant reports is in the thesis
+//! frame (e₃ down); rapier works z-up, and the two meet in `boundary` only, through
+//! `slung_geometry::frames`.
+//!
+//! One concept per file:
+//! - `options`: the plant's options ([`EngineOptions`]);
+//! - `boundary`: thesis (nalgebra, e₃ down) ↔ rapier (glam, z up);
+//! - `settings`: every rapier default that had to change, and why;
+//! - `mass`: mass properties of the quadrotor and of each link;
+//! - `build`: the multibody tree from a [`VehicleModel`](slung_models::VehicleModel);
+//! - `initial_state`: a thesis-frame [`State`](slung_plant::State) written into the
+//!   joint coordinates;
+//! - `readback`: the engine's configuration read back as a thesis-frame state;
+//! - `forcing`: thrust, moment and disturbance applied at every engine step;
+//! - `plant`: [`RapierPlant`], the [`Plant`](slung_plant::Plant) implementation.
+//!
+//! The integrator is rapier's: first order (semi-implicit Euler on the generalised
+//! velocities, with a linearised implicit treatment of the gyroscopic and Coriolis
+//! terms). Compare it with the analytic plant by a convergence study, never by one fixed
+//! tolerance (DESIGN.md §4, §5; `docs/engine-convergence.md`).
+
+mod boundary;
+mod build;
+mod forcing;
+mod initial_state;
+mod mass;
+mod options;
+mod plant;
+mod readback;
+mod settings;
+
+pub use mass::engine_equivalent_model;
+pub use options::EngineOptions;
+pub use plant::RapierPlant;
+pub use readback::BodyPoints;
