@@ -3,14 +3,17 @@
 //!
 //! Both plants are built from this one type, so mass and inertia have one source of
 //! truth. Quantities are SI; vectors and inertias are in the thesis body frame
-//! (DESIGN.md §2), which for a diagonal inertia is the same as the URDF body frame.
+//! (DESIGN.md §2). Models come from URDF files ([`load_urdf`], conventions in
+//! models/README.md) or inline scenario tables; [`generator`] writes URDF files.
 
 mod error;
-mod urdf;
+pub mod generator;
+pub mod thesis;
+pub mod urdf;
 mod vehicle_model;
 
 pub use error::ModelError;
-pub use urdf::load_urdf;
+pub use urdf::{load_urdf, parse_urdf, read_urdf, UrdfVehicle};
 pub use vehicle_model::{CableLink, Quadrotor, Rotors, VehicleModel};
 
 /// Standard gravity used throughout the thesis and slung, m/s².
