@@ -10,13 +10,23 @@
 //! * M = −k_R e_R − k_Ω e_Ω − k_I e_I + Ω×JΩ − J(Ω̂RᵀR_cΩ_c − RᵀR_cΩ̇_c) (eq. `Mi`, G = I);
 //! * ė_I = e_Ω + c₂ e_R (eq. `integralterm`).
 //!
-//! **Ω_c, Ω̇_c.** Ȧ, Ä need 𝐱̈ and 𝐱⃛. The controller has only the linearised model, so it
-//! predicts them with it (the same model its gains come from): 𝐱̈ = 𝐌⁻¹(𝐁 δu − 𝐆𝐱) with
-//! the thrust actually commanded, δu = −fRe₃ + M₀₀ g e₃ + K_z sat_σ(e_𝐱) (the last term
-//! is the controller's estimate of Δ_x), and 𝐱⃛ = 𝐌⁻¹(𝐁 δu̇ − 𝐆𝐱̇) with
-//! δu̇ = −ḟRe₃ − fRΩ̂e₃ + K_z d/dt sat_σ(e_𝐱), ḟ = −Ȧ·Re₃ − A·RΩ̂e₃. The prediction is
-//! exact to first order about the hanging equilibrium; far from it Ω_c is only a
-//! feed-forward and the attitude feedback absorbs the difference.
+//! **Ω_c, Ω̇_c.** Ȧ, Ä need 𝐱̈ and 𝐱⃛. They are predicted with the linearised model (the
+//! same model the gains come from) and the thrust actually commanded:
+//! 𝐱̈ = 𝐌⁻¹(𝐁(δu + Δ̂) − 𝐆𝐱), δu = −fRe₃ + M₀₀ g e₃, and 𝐱⃛ = 𝐌⁻¹(𝐁 δu̇ − 𝐆𝐱̇),
+//! δu̇ = −ḟRe₃ − fRΩ̂e₃, ḟ = −Ȧ·Re₃ − A·RΩ̂e₃. Δ̂ estimates the unknown external force Δ_x
+//! from the balance of total linear momentum over the last control step
+//! ([`AccelerationPrediction::MomentumEstimate`]), so at any equilibrium the prediction
+//! is exactly 𝐱̈ = 0 and Ω_c = 0. Without Δ̂ (or with the position integral's
+//! K_z sat_σ(e_𝐱) in its place, [`AccelerationPrediction::LinearModel`], the earlier
+//! implementation) the prediction at rest is 𝐌⁻¹𝐁(estimate − Δ_x) ≠ 0: Ω_c ≈ 0.05 rad/s
+//! while the vehicle is still, and the attitude integral then settles with
+//! e_R = −e_Ω/c₂ ≠ 0 instead of removing the error (docs §5.2). Far from the
+//! equilibrium Ω_c is a feed-forward and the attitude feedback absorbs the difference.
+//!
+//! **Q of the position integral.** Not printed. With Q = I the integrator's gain on δx is
+//! q_x/(2k_x) = 0.039 (integral time ≈ 330 s); the default picks
+//! Q = diag(q_x I₃, I, I, I) with the q_x that maximises the decay rate of the linearised
+//! loop with the integral ([`PositionIntegral::best_position_weight`]).
 
 use std::sync::Arc;
 
@@ -63,14 +73,100 @@ pub struct PositionIntegral {
     pub pb_t: DMatrix<f64>,
     /// Clamp the integrator state itself to [−σ, σ] (anti-windup). The print integrates
     /// e_𝐱 without bound and saturates only its output, so after a large transient the
-    /// output stays pinned at ±k_zσ until e_𝐱 unwinds (docs §4.4). Default true.
+    /// output stays pinned at ±k_zσ until e_𝐱 unwinds (docs §4.2). Default true.
     pub anti_windup: bool,
 }
 
 impl PositionIntegral {
+    /// Q = diag(q_x I₃, I₂ₙ, I₃, I₂ₙ) on z₁ = (𝐱, 𝐱̇) for `n` links.
+    ///
+    /// The δx block of (P𝔹)ᵀ, the integrator's gain on the position error, is
+    /// q_x/(2k_x) I₃ (exact on the vertical axis, which the links do not couple). With
+    /// Q = I and the §3.5 k_x = 12.8 it is 0.039: an integral time 2k_x²/(k_z q_x) ≈ 330 s,
+    /// while the same rows weight the link angles by up to 130, so e_𝐱 follows the swing
+    /// of the chain rather than the position (docs §4.2).
+    pub fn weighted_q(n: usize, q_x: f64) -> DMatrix<f64> {
+        let d = 3 + 2 * n;
+        let mut q = DMatrix::identity(2 * d, 2 * d);
+        for k in 0..3 {
+            q[(k, k)] = q_x;
+        }
+        q
+    }
+
+    /// The linearised loop with this integral, unsaturated and with the thrust direction
+    /// following A exactly (the simplified model of §3.3, eqs. `zdot1`, `exterm`): state
+    /// (z₁, e_𝐱,δx), ż₁ = 𝔸z₁ − 𝔹𝐁K_z e_𝐱, ė_𝐱 = (P𝔹)ᵀz₁. Only the e_𝐱 components
+    /// K_z acts on (the first three) are kept: the others are integrators that feed
+    /// nothing back, zero eigenvalues of no consequence.
+    pub fn augmented_loop(&self, lin: &CableLinearization, gains: &CableGains) -> DMatrix<f64> {
+        let a = gains.closed_loop(lin);
+        let n = a.nrows();
+        let mut m = DMatrix::<f64>::zeros(n + 3, n + 3);
+        m.view_mut((0, 0), (n, n)).copy_from(&a);
+        let inj = -(lin.force_input() * &lin.b * self.k_z.columns(0, 3));
+        m.view_mut((0, n), (n, 3)).copy_from(&inj);
+        m.view_mut((n, 0), (3, n)).copy_from(&self.pb_t.rows(0, 3));
+        m
+    }
+
+    /// The q_x of [`PositionIntegral::weighted_q`] that maximises the decay rate of the
+    /// slowest mode of [`PositionIntegral::augmented_loop`] for integral gain k_z:
+    /// a grid of q_x = 10^{k/5}, k = 0…30, then a golden-section search in log q_x
+    /// around the best grid point. For the §3.5 gains and k_z = 1: q_x ≈ 190, slowest
+    /// mode −0.34 s⁻¹ (Q = I: −0.002 s⁻¹).
+    pub fn best_position_weight(
+        lin: &CableLinearization,
+        gains: &CableGains,
+        k_z: f64,
+    ) -> Result<f64, DesignError> {
+        let rate = |log_q: f64| -> Result<f64, DesignError> {
+            let i = Self::design(
+                lin,
+                gains,
+                k_z,
+                1.0,
+                Some(Self::weighted_q(lin.n, 10f64.powf(log_q))),
+            )?;
+            Ok(-spectral_abscissa(&i.augmented_loop(lin, gains)))
+        };
+        let mut best = (0.0, f64::NEG_INFINITY);
+        for k in 0..=30 {
+            let lq = k as f64 / 5.0;
+            let r = rate(lq)?;
+            if r > best.1 {
+                best = (lq, r);
+            }
+        }
+        let (mut lo, mut hi) = (best.0 - 0.2, best.0 + 0.2);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut x1, mut x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        let (mut r1, mut r2) = (rate(x1)?, rate(x2)?);
+        for _ in 0..25 {
+            if r1 > r2 {
+                hi = x2;
+                x2 = x1;
+                r2 = r1;
+                x1 = hi - g * (hi - lo);
+                r1 = rate(x1)?;
+            } else {
+                lo = x1;
+                x1 = x2;
+                r1 = r2;
+                x2 = lo + g * (hi - lo);
+                r2 = rate(x2)?;
+            }
+        }
+        let (lq, r) = if r1 > r2 { (x1, r1) } else { (x2, r2) };
+        Ok(10f64.powf(if r >= best.1 { lq } else { best.0 }))
+    }
+
     /// The integral term for gains `gains` on `lin`: K_z = [k_z I₃, 0, …, 0] (the proof's
     /// potential ∫(𝐁K_z sat(μ) − 𝐁Δ_x)·dμ exists only when 𝐁K_z sat is a gradient, i.e.
-    /// without link blocks), saturation level σ, and Q (I when `None`).
+    /// without link blocks), saturation level σ (the proof needs ‖Δ_x‖_∞ < k_zσ), and Q.
+    /// When `q` is `None`, Q = [`PositionIntegral::weighted_q`] with
+    /// [`PositionIntegral::best_position_weight`]; `Some(I)` gives the identity (an
+    /// integral time of minutes for the §3.5 gains).
     pub fn design(
         lin: &CableLinearization,
         gains: &CableGains,
@@ -85,8 +181,10 @@ impl PositionIntegral {
                 spectral_abscissa(&a)
             )));
         }
-        let d2 = a.nrows();
-        let q = q.unwrap_or_else(|| DMatrix::identity(d2, d2));
+        let q = match q {
+            Some(q) => q,
+            None => Self::weighted_q(lin.n, Self::best_position_weight(lin, gains, k_z)?),
+        };
         let p = lyapunov(&a, &q)?;
         let pb_t = (&p * lin.force_input()).transpose();
         Ok(Self {
@@ -100,13 +198,62 @@ impl PositionIntegral {
     }
 }
 
-/// Own state of [`FlexibleCableController`]: e_𝐱 ∈ ℝ^{3+2n} and e_I ∈ ℝ³.
+/// Own state of [`FlexibleCableController`]: e_𝐱 ∈ ℝ^{3+2n}, e_I ∈ ℝ³ and the last
+/// sample of the external-force estimator.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CableState {
     /// e_𝐱 = ∫(P𝔹)ᵀz₁ dt.
     pub e_x: DVector<f64>,
     /// e_I = ∫ e_Ω + c₂e_R dt.
     pub e_i: Vec3,
+    /// The sample of the previous control step (None before the first step and for
+    /// [`AccelerationPrediction::LinearModel`]). In a rate: this step's sample, copied
+    /// into the next own state by `advance` (a discrete update).
+    pub momentum: Option<MomentumSample>,
+}
+
+/// One sample of the momentum-based estimate of the external force on the vehicle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MomentumSample {
+    /// t, s.
+    pub t: f64,
+    /// Total linear momentum p = M₀₀v + Σᵢ M₀ᵢ ωᵢ × qᵢ, kg m/s.
+    pub p: Vec3,
+    /// The thrust magnitude f commanded at t (held until the next step), N.
+    pub f: f64,
+    /// b₃ = Re₃ at t.
+    pub b3: Vec3,
+    /// The (filtered) estimate Δ̂ of the unknown external force at t, N, inertial frame.
+    pub delta: Vec3,
+}
+
+/// How 𝐱̈ (and so Ȧ, Ω_c) is predicted; 𝐱⃛ always comes from the linear model (a constant
+/// external force drops out of it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AccelerationPrediction {
+    /// 𝐱̈ = 𝐌⁻¹(𝐁(δu + Δ̂) − 𝐆𝐱) with Δ̂ from the balance of total linear momentum,
+    /// ṗ = −fRe₃ + M₀₀ge₃ + Δ_x, differenced over the last control step:
+    /// Δ̂_raw = (p_k − p_{k−1})/(t_k − t_{k−1}) + f_{k−1}(b₃,k−1 + b₃,k)/2 − M₀₀ge₃, then
+    /// Δ̂_k = Δ̂_{k−1} + min(1, Δt/τ)(Δ̂_raw − Δ̂_{k−1}) (τ = 0: no filter). The balance is
+    /// exact for the full nonlinear chain, so at any equilibrium 𝐱̈ = 0 and Ω_c = 0
+    /// exactly, whatever the integral states are. f_{k−1} is the *commanded* thrust: a
+    /// rotor saturation shows up in Δ̂ as an external force (which it is, for the
+    /// prediction). Default, τ = 0.02 s.
+    MomentumEstimate {
+        /// τ of the first-order filter on Δ̂, s (≥ 0).
+        tau: f64,
+    },
+    /// 𝐱̈ = 𝐌⁻¹(𝐁(δu + K_z sat_σ(e_𝐱)) − 𝐆𝐱): the position integral's output as the only
+    /// estimate of Δ_x. Biased at rest by 𝐌⁻¹𝐁(K_z sat_σ(e_𝐱) − Δ_x) until e_𝐱 has
+    /// converged, and it carries e_𝐱's saturation switching into Ω̇_c (docs §5.2). The
+    /// implementation before the momentum estimate; kept for comparison.
+    LinearModel,
+}
+
+impl Default for AccelerationPrediction {
+    fn default() -> Self {
+        AccelerationPrediction::MomentumEstimate { tau: 0.02 }
+    }
 }
 
 /// The Ch. 3 controller (parameters only).
@@ -128,6 +275,8 @@ pub struct FlexibleCableController {
     pub integral: Option<PositionIntegral>,
     /// k_R, k_Ω, k_I, c₂.
     pub attitude: CableAttitudeGains,
+    /// How 𝐱̈ is predicted for Ȧ, Ä (default: [`AccelerationPrediction::MomentumEstimate`]).
+    pub prediction: AccelerationPrediction,
 }
 
 fn sat(v: f64, s: f64) -> f64 {
@@ -171,13 +320,15 @@ impl FlexibleCableController {
             gains,
             integral,
             attitude,
+            prediction: AccelerationPrediction::default(),
         })
     }
 
     /// The §3.5 controller: the printed gains under the reading of their link blocks that
     /// is Hurwitz ([`LinkBlock::AlongDeflection`], docs §4.3), k_R = 0.65, k_Ω = 0.11, c₂ = 0.7,
     /// and, when `with_integral`, k_I = 1.5 and the position integral with k_z, σ (not
-    /// printed in the thesis) and Q = I. Without it, k_I = 0 and no e_𝐱.
+    /// printed in the thesis) and the default Q of [`PositionIntegral::design`]
+    /// (q_x ≈ 193 for k_z = 1). Without it, k_I = 0 and no e_𝐱.
     pub fn thesis_ch3(
         model: &VehicleModel,
         with_integral: Option<(f64, f64)>,
@@ -214,7 +365,8 @@ impl FlexibleCableController {
 
     /// A controller for any vehicle: K_x, K_ẋ by LQR on its linearisation with `weights`
     /// ([`LqrWeights::default`] documents the default Q, R), the position integral with
-    /// (k_z, σ) and Q = I when given, and the attitude gains `attitude`.
+    /// (k_z, σ) and the default Q of [`PositionIntegral::design`] when given, and the
+    /// attitude gains `attitude`.
     pub fn lqr(
         model: &VehicleModel,
         x_d: Vec3,
@@ -234,6 +386,17 @@ impl FlexibleCableController {
         let mut c = Self::new(model, x_d, gains, integral, attitude)?;
         c.name = "flexible-cable-lqr".into();
         Ok(c)
+    }
+
+    /// Total linear momentum of vehicle and chain, p = M₀₀v + Σᵢ M₀ᵢ ωᵢ × qᵢ (point masses
+    /// at the link ends, M₀ᵢ = lᵢ Σ_{a≥i} m_a, read from 𝐌_xq,i = M₀ᵢ(−ê₃C)).
+    pub fn momentum(&self, state: &State) -> Vec3 {
+        let mut p = state.body.v * self.lin.total_mass;
+        for (i, l) in state.links.iter().enumerate().take(self.lin.n) {
+            let m0i = self.lin.m[(0, 3 + 2 * i + 1)];
+            p += l.omega.cross(&l.q) * m0i;
+        }
+        p
     }
 
     fn fail(&self, t: f64, problem: String) -> ControlError {
@@ -257,6 +420,7 @@ impl ControlLaw for FlexibleCableController {
         CableState {
             e_x: DVector::zeros(self.lin.dim()),
             e_i: Vec3::zeros(),
+            momentum: None,
         }
     }
 
@@ -316,14 +480,36 @@ impl ControlLaw for FlexibleCableController {
             g[2] = v.z;
             g
         };
-        // 𝐱̈ predicted by the linear model.
-        let du = -b3 * f + e3 * weight + delta_hat;
+        // 𝐱̈ predicted by the linear model, with an estimate of the external force.
+        let (delta_pred, sample) = match self.prediction {
+            AccelerationPrediction::LinearModel => (delta_hat, None),
+            AccelerationPrediction::MomentumEstimate { tau } => {
+                let p = self.momentum(measured);
+                let delta = match &own.momentum {
+                    Some(prev) if t > prev.t => {
+                        let h = t - prev.t;
+                        let raw = (p - prev.p) / h + (prev.b3 + b3) * (0.5 * prev.f) - e3 * weight;
+                        let alpha = if tau > 0.0 { (h / tau).min(1.0) } else { 1.0 };
+                        prev.delta + (raw - prev.delta) * alpha
+                    }
+                    Some(prev) => prev.delta,
+                    None => Vec3::zeros(),
+                };
+                (delta, Some(MomentumSample { t, p, f, b3, delta }))
+            }
+        };
+        let du = -b3 * f + e3 * weight + delta_pred;
         let xb_ddot = &self.lin.m_inv * (force(du) - &self.lin.g * &xb);
         let sat_dot = e_dot.component_mul(&sat_mask);
         let a1 =
             -to3(&self.gains.kx * &xb_dot) - to3(&self.gains.kxdot * &xb_ddot) - kz_sat(&sat_dot);
         let f_dot = -a1.dot(&b3) - a0.dot(&b3_dot);
-        let du_dot = -b3 * f_dot - b3_dot * f + kz_sat(&sat_dot);
+        // δu̇ of the prediction: the estimate Δ̂ is held constant; the linear-model form
+        // carries the derivative of its estimate K_z sat_σ(e_𝐱).
+        let du_dot = match self.prediction {
+            AccelerationPrediction::MomentumEstimate { .. } => -b3 * f_dot - b3_dot * f,
+            AccelerationPrediction::LinearModel => -b3 * f_dot - b3_dot * f + kz_sat(&sat_dot),
+        };
         let xb_dddot = &self.lin.m_inv * (force(du_dot) - &self.lin.g * &xb_dot);
         let sat_ddot = match pb_t {
             Some(pb) => {
@@ -369,6 +555,7 @@ impl ControlLaw for FlexibleCableController {
             rate: CableState {
                 e_x: e_dot,
                 e_i: e_i_dot,
+                momentum: sample,
             },
             diagnostics: Diagnostics {
                 mode: 0,
@@ -392,6 +579,7 @@ impl ControlLaw for FlexibleCableController {
         CableState {
             e_x,
             e_i: own.e_i + rate.e_i * dt,
+            momentum: rate.momentum,
         }
     }
 }
