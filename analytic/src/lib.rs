@@ -8,6 +8,7 @@
 
 mod chain_dense;
 mod chain_recursive;
+mod chain_tension;
 mod energy;
 mod lie_rk4;
 mod rates;
@@ -18,8 +19,9 @@ mod vector_field;
 
 pub use chain_dense::accelerations_dense;
 pub use chain_recursive::ChainSolver;
+pub use chain_tension::TensionSolver;
 pub use energy::{input_power, mechanical_energy};
 pub use mass_coefficients::MassCoefficients;
 pub use plant::{AnalyticOptions, AnalyticPlant, Solver};
 pub use rates::Rates;
-pub use vector_field::{Accelerations, VectorField};
+pub use vector_field::{Accelerations, VectorField, RECURSION_RESIDUAL_LIMIT};

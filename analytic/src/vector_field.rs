@@ -6,7 +6,11 @@ use slung_geometry::Vec3;
 use slung_models::VehicleModel;
 use slung_plant::{Disturbance, Input, State};
 
-use crate::{accelerations_dense, ChainSolver, MassCoefficients, Rates, Solver};
+use crate::{accelerations_dense, ChainSolver, MassCoefficients, Rates, Solver, TensionSolver};
+
+/// Largest relative Newton–Euler residual accepted from the O(n) recursion before the
+/// evaluation is redone with the dense solve (see `ChainSolver::last_residual`).
+pub const RECURSION_RESIDUAL_LIMIT: f64 = 1e-10;
 
 /// Accelerations of one evaluation: ẍ of the vehicle and ω̇ᵢ of every link.
 #[derive(Clone, Debug)]
@@ -27,6 +31,7 @@ pub struct VectorField {
     disturbance: Disturbance,
     solver: Solver,
     chain: ChainSolver,
+    tension: Option<TensionSolver>,
 }
 
 impl VectorField {
@@ -37,6 +42,7 @@ impl VectorField {
         Self {
             coeffs: MassCoefficients::new(&model),
             chain: ChainSolver::new(model.link_count()),
+            tension: TensionSolver::applies(&model).then(TensionSolver::default),
             model,
             j,
             j_inv,
@@ -69,7 +75,24 @@ impl VectorField {
         // −f R e₃ + W_x θ_x (EL2; −fRe₃ + Δ_x in Prop. 3.1).
         let external = -state.body.r.column(2) * input.f + self.disturbance.force(state);
         match self.solver {
-            Solver::Recursive => self.chain.accelerations(&self.model, state, &external, wd),
+            Solver::Recursive if self.tension.is_some() => {
+                // Point masses on massless rods: the stable O(n) tension solve.
+                let t = self.tension.as_mut().expect("checked");
+                t.accelerations(&self.model, state, &external, wd)
+            }
+            Solver::Recursive => {
+                let xdd = self.chain.accelerations(&self.model, state, &external, wd);
+                // A solve that does not satisfy its own Newton–Euler equations (round-off
+                // grown along a long, strongly bent chain) is redone densely.
+                let r = self.chain.last_residual();
+                if r.is_finite() && r <= RECURSION_RESIDUAL_LIMIT {
+                    xdd
+                } else {
+                    let (xdd, w) = accelerations_dense(&self.model, &self.coeffs, state, &external);
+                    wd.copy_from_slice(&w);
+                    xdd
+                }
+            }
             Solver::Dense => {
                 let (xdd, w) = accelerations_dense(&self.model, &self.coeffs, state, &external);
                 wd.copy_from_slice(&w);
