@@ -2,8 +2,11 @@
 //! line (`slung`), kept thin over these modules.
 
 pub mod cli;
+pub mod control;
+pub mod crossval;
 pub mod error;
 pub mod plants;
+pub mod plot;
 pub mod run;
 pub mod run_record;
 pub mod scenario;

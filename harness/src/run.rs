@@ -3,9 +3,14 @@
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use slung_controllers::{Controller, OpenLoopSchedule};
+use slung_controllers::{
+    Controller, FlexibleCableController, GeometricController, OpenLoopSchedule,
+};
 use slung_plant::{Input, Plant, State};
 
+use crate::control::cable::CableSpec;
+use crate::control::geometric::GeometricSpec;
+use crate::control::instrumented::{Instrumented, InstrumentedController};
 use crate::scenario::{ControlSpec, Scenario};
 use crate::HarnessError;
 
@@ -20,11 +25,31 @@ pub struct RunOutcome {
     pub final_state: State,
 }
 
-/// The controller a scenario asks for.
+/// The controller a scenario asks for, from its initial own state.
 pub fn controller_for(scenario: &Scenario) -> Box<dyn Controller> {
     match &scenario.control {
         ControlSpec::OpenLoop(s) => Box::new(OpenLoopSchedule::clone(s)),
+        ControlSpec::Geometric(g) => geometric(g, scenario),
+        ControlSpec::FlexibleCable(c) => cable(c, scenario),
     }
+}
+
+/// The closed-loop controller of a scenario with its diagnostics
+/// ([`InstrumentedController`]); `None` for an open-loop scenario.
+pub fn instrumented_controller_for(scenario: &Scenario) -> Option<Box<dyn InstrumentedController>> {
+    match &scenario.control {
+        ControlSpec::OpenLoop(_) => None,
+        ControlSpec::Geometric(g) => Some(geometric(g, scenario)),
+        ControlSpec::FlexibleCable(c) => Some(cable(c, scenario)),
+    }
+}
+
+fn geometric(g: &GeometricSpec, s: &Scenario) -> Box<Instrumented<GeometricController>> {
+    Box::new(Instrumented::new(g.law.clone(), g.mixer, &s.model))
+}
+
+fn cable(c: &CableSpec, s: &Scenario) -> Box<Instrumented<FlexibleCableController>> {
+    Box::new(Instrumented::new(c.law.clone(), c.mixer, &s.model))
 }
 
 /// Runs `scenario` on `plant`. `sample` receives every output row: the state at the

@@ -61,6 +61,8 @@ pub fn scenario_json(s: &Scenario) -> Value {
                 "start": g.start, "f": g.input.f, "M": v3(&g.input.moment)
             })).collect::<Vec<_>>(),
         }),
+        ControlSpec::Geometric(g) => crate::control::describe::geometric(g),
+        ControlSpec::FlexibleCable(c) => crate::control::describe::cable(c),
     };
     json!({
         "path": s.path.display().to_string(),

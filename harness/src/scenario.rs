@@ -40,8 +40,12 @@ struct ScenarioFile {
     #[serde(default)]
     disturbance: DisturbanceSection,
     input: Option<InputSection>,
+    /// A closed-loop controller (exactly one of `input` and `controller`).
+    controller: Option<crate::control::file::ControllerSection>,
     #[serde(default)]
     plant: PlantSection,
+    #[serde(default)]
+    crossval: CrossvalOptions,
 }
 
 #[derive(Debug, Deserialize)]
@@ -160,18 +164,24 @@ struct AnalyticSection {
 #[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RapierOptions {
-    /// Engine steps per control step, ≥ 1.
+    /// Engine steps per control step, ≥ 1 (default 16). rapier is first order: on the
+    /// Ch. 3 swing at a 1 ms control step the payload error at 0.5 s is ≈ 6.4 mm at 1
+    /// substep, 0.42 mm at 16, and 73 keep it under 0.1 mm over 1 s
+    /// (docs/engine-convergence.md). Each substep re-applies thrust and moment along
+    /// the current body axes.
     #[serde(default = "default_rapier_substeps")]
     pub substeps: usize,
     /// Perpendicular (and axial) moment of inertia the engine gives a cable link whose
     /// model inertia is zero, kg m² (DESIGN.md §4: a point mass needs a small positive
-    /// inertia in any engine).
+    /// inertia in any engine). Model the same value in the analytic plant when the two
+    /// are compared: on the Ch. 3 swing, leaving it out moves the payload by 1.6e-5 m at
+    /// 0.5 s, ±10 % of it by 1.6e-6 m (docs/engine-convergence.md).
     #[serde(default = "default_link_inertia")]
     pub link_inertia: f64,
 }
 
 fn default_rapier_substeps() -> usize {
-    1
+    16
 }
 
 fn default_link_inertia() -> f64 {
@@ -187,6 +197,25 @@ impl Default for RapierOptions {
     }
 }
 
+/// Options of `slung crossval` (`[crossval]`); every key optional. Tolerances left out
+/// are derived (docs/crossval.md).
+#[derive(Clone, Debug, Default, Deserialize, serde::Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CrossvalOptions {
+    /// Compare up to this time, s (default: derived from the reference's sensitivity).
+    pub horizon: Option<f64>,
+    /// Engine substep counts of the convergence ladder (default 1, 2, 4, 8, 16).
+    pub ladder: Option<Vec<usize>>,
+    /// Tolerance on the extrapolated gap of body positions, m.
+    pub position: Option<f64>,
+    /// … of attitude and link-direction angles, rad.
+    pub angle: Option<f64>,
+    /// … of velocities, m/s.
+    pub velocity: Option<f64>,
+    /// … of body and link angular velocities, rad/s.
+    pub rate: Option<f64>,
+}
+
 // ---------------------------------------------------------------------------------
 // The scenario as resolved.
 
@@ -195,6 +224,10 @@ impl Default for RapierOptions {
 pub enum ControlSpec {
     /// A piecewise-constant input schedule.
     OpenLoop(OpenLoopSchedule),
+    /// The Ch. 2 geometric controller (`[controller] kind = "geometric"`).
+    Geometric(Box<crate::control::geometric::GeometricSpec>),
+    /// The Ch. 3 flexible-cable controller (`[controller] kind = "flexible-cable"`).
+    FlexibleCable(Box<crate::control::cable::CableSpec>),
 }
 
 /// A scenario ready to run: every value checked.
@@ -230,6 +263,8 @@ pub struct Scenario {
     pub analytic: AnalyticOptions,
     /// Engine plant options.
     pub rapier: RapierOptions,
+    /// Cross-validation options.
+    pub crossval: CrossvalOptions,
 }
 
 impl Scenario {
@@ -300,10 +335,15 @@ impl Scenario {
         let delta_x = vec3("disturbance.delta_x", file.disturbance.delta_x).map_err(&err)?;
         let delta_r = vec3("disturbance.delta_R", file.disturbance.delta_r).map_err(&err)?;
 
-        let input = file.input.as_ref().ok_or_else(|| {
-            err("no [input] schedule: an open-loop scenario needs [[input.segments]]".into())
-        })?;
-        let schedule = resolve_schedule(input, &model, file.control_step).map_err(&err)?;
+        let control = match (&file.input, &file.controller) {
+            (Some(input), None) => ControlSpec::OpenLoop(
+                resolve_schedule(input, &model, file.control_step).map_err(&err)?,
+            ),
+            (None, Some(c)) => {
+                crate::control::resolve(c, &model, file.control_step).map_err(&err)?
+            }
+            (input, _) => return Err(err(crate::control::not_exactly_one(input.is_some()))),
+        };
 
         let mut analytic = AnalyticOptions::default();
         if let Some(s) = file.plant.analytic.substeps {
@@ -328,6 +368,28 @@ impl Scenario {
             )));
         }
 
+        let cv = &file.crossval;
+        for (key, v) in [
+            ("crossval.horizon", cv.horizon),
+            ("crossval.position", cv.position),
+            ("crossval.angle", cv.angle),
+            ("crossval.velocity", cv.velocity),
+            ("crossval.rate", cv.rate),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(err(format!("{key} must be finite and positive, got {v}")));
+                }
+            }
+        }
+        if let Some(l) = &cv.ladder {
+            if l.len() < 2 || l.contains(&0) || l.windows(2).any(|w| w[1] <= w[0]) {
+                return Err(err(format!(
+                    "crossval.ladder must list at least two increasing substep counts ≥ 1, got {l:?}"
+                )));
+            }
+        }
+
         let name = file.name.clone().unwrap_or_else(|| {
             path.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -342,13 +404,14 @@ impl Scenario {
             initial,
             delta_x,
             delta_r,
-            control: ControlSpec::OpenLoop(schedule),
+            control,
             duration: file.duration,
             control_step: file.control_step,
             steps,
             output_every,
             analytic,
             rapier,
+            crossval: file.crossval,
         })
     }
 }
@@ -410,10 +473,9 @@ fn resolve_model(
             .parent()
             .map(|d| d.join(file))
             .unwrap_or_else(|| file.clone());
-        let model = slung_models::load_urdf(&full).map_err(|e| HarnessError::Model {
-            path: full.clone(),
-            message: e.to_string(),
-        })?;
+        // The loader's errors already name the URDF file (and line and element).
+        let model = slung_models::load_urdf(&full)
+            .map_err(|e| HarnessError::scenario(scenario, format!("[model] file: {e}")))?;
         return Ok((model, full.display().to_string()));
     }
     let q = m.quadrotor.as_ref().ok_or_else(|| {

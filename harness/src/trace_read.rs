@@ -68,7 +68,7 @@ impl Trace {
                 row.push(v);
             }
             if let Some(prev) = rows.last().map(|r: &Vec<f64>| r[0]) {
-                if !(row[0] > prev) {
+                if row[0].partial_cmp(&prev) != Some(std::cmp::Ordering::Greater) {
                     return Err(bad(format!(
                         "line {line}: time {} does not increase (previous {prev})",
                         row[0]

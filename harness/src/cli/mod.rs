@@ -5,7 +5,12 @@
 //! ran but a comparison or check failed (a trace difference, a failed verdict), 2 on any
 //! error (bad input, a diverging simulation, an unwritable file).
 
+pub mod check_gains;
+pub mod check_model;
+pub mod crossval;
 pub mod diff;
+pub mod model;
+pub mod plot;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +30,17 @@ pub enum Command {
     Run(run::RunArgs),
     /// Compare two traces column by column; exit 1 when they differ.
     Diff(diff::DiffArgs),
+    /// Cross-validate the engine plant against the analytic plant; exit 1 on a failed check.
+    Crossval(crossval::CrossvalArgs),
+    /// Load a URDF vehicle, validate it and print the model the plants simulate.
+    CheckModel(check_model::CheckModelArgs),
+    /// Write a vehicle (a thesis preset or explicit values, a cable of n links) as URDF.
+    Model(Box<model::ModelArgs>),
+    /// Check the stability conditions of a scenario's controller (Props. 2.2, 2.3; the
+    /// eigenvalues of the cable controller's closed loop); exit 1 when one fails.
+    CheckGains(check_gains::CheckGainsArgs),
+    /// Write SVG plots of a run directory (trace.csv, control.csv) after the thesis figures.
+    Plot(plot::PlotArgs),
 }
 
 /// How a command that ran to its end came out.
@@ -51,5 +67,10 @@ pub fn execute(cli: Cli) -> Result<Verdict, crate::HarnessError> {
     match cli.command {
         Command::Run(a) => run::execute(a).map(|()| Verdict::Pass),
         Command::Diff(a) => diff::execute(a).map(Verdict::from),
+        Command::Crossval(a) => crossval::execute(a).map(Verdict::from),
+        Command::CheckModel(a) => check_model::execute(a).map(|()| Verdict::Pass),
+        Command::Model(a) => model::execute(*a).map(|()| Verdict::Pass),
+        Command::CheckGains(a) => check_gains::execute(a).map(Verdict::from),
+        Command::Plot(a) => plot::execute(a).map(|()| Verdict::Pass),
     }
 }

@@ -5,8 +5,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::control::control_trace::ControlTraceWriter;
+use crate::control::recorded_run::simulate_with_control;
 use crate::plants::{self, PlantKind};
-use crate::run::{controller_for, simulate};
+use crate::run::instrumented_controller_for;
 use crate::run_record::{record, write_json_atomic};
 use crate::scenario::Scenario;
 use crate::trace::TraceWriter;
@@ -26,6 +28,9 @@ pub struct RunArgs {
     /// Never draw a progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Also write SVG plots of the run to DIR/plots (as `slung plot DIR`).
+    #[arg(long)]
+    pub plots: bool,
 }
 
 /// Runs it.
@@ -39,23 +44,40 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
     let mut plant = plants::build(a.plant, &scenario).map_err(|e| {
         HarnessError::scenario(&a.scenario, format!("{} plant: {e}", a.plant.name()))
     })?;
-    let mut controller = controller_for(&scenario);
     let trace_path = a.out.join("trace.csv");
     let mut trace = TraceWriter::create(&trace_path, &scenario.model)?;
+    // Closed loop: the controller's diagnostics go to control.csv, row by row with the
+    // trace (docs/trace-format.md).
+    let control_path = a.out.join("control.csv");
+    let mut control = match instrumented_controller_for(&scenario) {
+        Some(c) => Some(ControlTraceWriter::create(&control_path, &c.columns())?),
+        None => {
+            // An open-loop run has none; one left by an earlier run here would be stale.
+            if control_path.exists() {
+                std::fs::remove_file(&control_path).map_err(|source| HarnessError::Io {
+                    path: control_path.clone(),
+                    what: "cannot remove the stale control trace",
+                    source,
+                })?;
+            }
+            None
+        }
+    };
     let progress = !a.quiet && std::io::stderr().is_terminal();
     let model = scenario.model.clone();
-    let outcome = simulate(
-        &scenario,
-        plant.as_mut(),
-        controller.as_mut(),
-        progress,
-        |s, u| trace.write(&model, s, u),
-    );
+    let outcome = simulate_with_control(&scenario, plant.as_mut(), progress, |s, u, c| {
+        trace.write(&model, s, u)?;
+        match (control.as_mut(), c) {
+            (Some(w), Some(row)) => w.write(row),
+            _ => Ok(()),
+        }
+    });
     let outcome = match outcome {
-        Ok(o) => o,
+        Ok((o, _)) => o,
         Err(e) => {
             let failed = trace.failed_path().display().to_string();
             drop(trace);
+            drop(control);
             return Err(HarnessError::Other(format!(
                 "{}: {} plant: {e}\n(the partial trace is in {failed}; {} was not touched)",
                 a.scenario.display(),
@@ -66,18 +88,31 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
     };
     let rows = trace.rows();
     trace.finish()?;
+    let closed_loop = control.is_some();
+    if let Some(c) = control {
+        c.finish()?;
+    }
     write_json_atomic(
         &a.out.join("run.json"),
         &record(&scenario, a.plant.name(), &outcome, rows),
     )?;
     eprintln!(
-        "{}: {} steps on the {} plant in {:.3} s ({:.0}× real time); wrote {} and run.json",
+        "{}: {} steps on the {} plant in {:.3} s ({:.0}× real time); wrote {}{} and run.json",
         scenario.name,
         outcome.steps,
         a.plant.name(),
         outcome.wall_seconds,
         scenario.duration / outcome.wall_seconds.max(1e-12),
-        trace_path.display()
+        trace_path.display(),
+        if closed_loop { ", control.csv" } else { "" }
     );
+    if a.plots {
+        let written = crate::plot::plot_dir(&a.out, None)?;
+        eprintln!(
+            "wrote {} plots to {}",
+            written.len(),
+            a.out.join("plots").display()
+        );
+    }
     Ok(())
 }

@@ -1,0 +1,15 @@
+//! Cross-validation of the engine plant against the analytic plant (DESIGN.md §5):
+//! both plants on one scenario, the engine at a ladder of step sizes, per-quantity errors
+//! against time, the observed order of convergence, the Richardson-extrapolated gap, and
+//! a verdict against tolerances given in the scenario or derived from the study itself.
+//! The method is documented in `docs/crossval.md`.
+
+mod quantities;
+mod report;
+mod sensitivity;
+mod study;
+
+pub use quantities::{compare, quantity_names, Kind, Sample};
+pub use report::write_report;
+pub use sensitivity::{reference_sensitivity, Sensitivity};
+pub use study::{run_study, samples as study_samples, QuantityResult, Study, StudyOptions};

@@ -1,0 +1,87 @@
+//! How much the reference itself moves under perturbations far below what any plant
+//! comparison can resolve (DESIGN.md §5: a swinging chain is chaotic). Comparisons are
+//! only meaningful over horizons where this stays below the tolerance.
+
+use slung_geometry::{exp_so3, project_tangent, Vec3};
+use slung_plant::PlantError;
+
+use super::quantities::{compare, Sample};
+use crate::scenario::Scenario;
+
+/// Initial tilt of the last link, rad.
+pub const TILT: f64 = 1e-9;
+/// Relative change of every link inertia.
+pub const INERTIA_CHANGE: f64 = 0.01;
+
+/// The reference's sensitivity: per sample, per quantity, the largest distance between
+/// the nominal run and a perturbed one.
+#[derive(Clone, Debug)]
+pub struct Sensitivity {
+    /// \[sample\]\[quantity\].
+    pub distance: Vec<Vec<f64>>,
+    /// What was perturbed.
+    pub perturbations: Vec<String>,
+}
+
+/// Runs `reference` (a function from a scenario to its samples) on perturbed copies of
+/// `scenario` and measures the distance to `nominal`.
+pub fn reference_sensitivity(
+    scenario: &Scenario,
+    nominal: &[Sample],
+    reference: &dyn Fn(&Scenario) -> Result<Vec<Sample>, PlantError>,
+) -> Result<Sensitivity, PlantError> {
+    let mut variants: Vec<(String, Scenario)> = Vec::new();
+    if let Some(last) = scenario.initial.links.last() {
+        let mut s = scenario.clone();
+        let q = last.q;
+        // An axis perpendicular to q.
+        let axis = q
+            .cross(&if q.x.abs() < 0.9 {
+                Vec3::x()
+            } else {
+                Vec3::y()
+            })
+            .normalize();
+        let nq = exp_so3(&(axis * TILT)) * q;
+        let l = s.initial.links.last_mut().expect("a link");
+        l.q = nq;
+        l.omega = project_tangent(&nq, &l.omega);
+        variants.push((format!("last link tilted by {TILT:e} rad"), s));
+    }
+    if !scenario.model.cable.is_empty() {
+        // The inertia the compared system really has: the engine's rule applied first
+        // (a point-mass link gets the engine's small inertia), then changed.
+        let mut s = scenario.clone();
+        s.model = crate::plants::engine_equivalent_model(&scenario.model, &scenario.rapier);
+        for l in &mut s.model.cable {
+            l.inertia *= 1.0 + INERTIA_CHANGE;
+            l.axial_inertia *= 1.0 + INERTIA_CHANGE;
+        }
+        variants.push((format!("link inertias × {}", 1.0 + INERTIA_CHANGE), s));
+    }
+    let mut distance = vec![Vec::new(); nominal.len()];
+    let mut buf = Vec::new();
+    for (_, v) in &variants {
+        let run = reference(v)?;
+        for (k, (a, b)) in nominal.iter().zip(&run).enumerate() {
+            compare(&scenario.model, a, b, &mut buf);
+            if distance[k].is_empty() {
+                distance[k] = buf.clone();
+            } else {
+                for (d, x) in distance[k].iter_mut().zip(&buf) {
+                    *d = d.max(*x);
+                }
+            }
+        }
+    }
+    let nq = super::quantity_names(&scenario.model).len();
+    for d in &mut distance {
+        if d.is_empty() {
+            *d = vec![0.0; nq];
+        }
+    }
+    Ok(Sensitivity {
+        distance,
+        perturbations: variants.into_iter().map(|(n, _)| n).collect(),
+    })
+}

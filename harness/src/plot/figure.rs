@@ -1,0 +1,80 @@
+//! What a plot shows, independent of how it is drawn: figures of stacked panels, each
+//! with named series of (t, y) points.
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stroke {
+    /// Actual values.
+    Solid,
+    /// Desired / commanded values (the thesis draws them dotted).
+    Dashed,
+}
+
+/// One line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// (t, y); non-finite y break the line.
+    pub points: Vec<(f64, f64)>,
+    /// Solid or dashed.
+    pub stroke: Stroke,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// One set of axes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// Caption above the axes.
+    pub title: String,
+    /// y-axis description with unit.
+    pub y_label: String,
+    /// The lines.
+    pub series: Vec<Series>,
+}
+
+/// One SVG file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// File name (`psi.svg`, …).
+    pub file: String,
+    /// What it shows, with the thesis panel it corresponds to.
+    pub title: String,
+    /// Panels stacked top to bottom.
+    pub panels: Vec<Panel>,
+}
+
+impl Series {
+    /// A series from times and values.
+    pub fn new(
+        label: impl Into<String>,
+        t: &[f64],
+        y: &[f64],
+        stroke: Stroke,
+        color: usize,
+    ) -> Self {
+        Self {
+            label: label.into(),
+            points: t.iter().copied().zip(y.iter().copied()).collect(),
+            stroke,
+            color,
+        }
+    }
+
+    /// True when no value is finite (nothing to draw).
+    pub fn is_empty(&self) -> bool {
+        !self.points.iter().any(|(_, y)| y.is_finite())
+    }
+}
+
+impl Panel {
+    /// A panel with `series`, dropping those with nothing to draw.
+    pub fn new(title: impl Into<String>, y_label: impl Into<String>, series: Vec<Series>) -> Self {
+        Self {
+            title: title.into(),
+            y_label: y_label.into(),
+            series: series.into_iter().filter(|s| !s.is_empty()).collect(),
+        }
+    }
+}
