@@ -1,7 +1,6 @@
 //! Criterion benchmarks of the analytic plant: one control step and a 10 s run, for
-//! n = 1, 5, 20, 100 links of the Ch. 3 vehicle at a 1 ms step (one step, each solver)
-//! and of a 10 s run (n = 1, 5, 20; a 100-link cable of 5 g point masses whips within a
-//! second, which RK4 at 1 ms does not resolve — a physical limit, not a solver cost).
+//! n = 1, 5, 20, 100 links of the Ch. 3 vehicle at a 1 ms step (one step with each
+//! solver; a 10 s run with the default one).
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use nalgebra::Matrix3;
@@ -79,7 +78,7 @@ fn one_step(c: &mut Criterion) {
 fn ten_seconds(c: &mut Criterion) {
     let mut g = c.benchmark_group("analytic_run_10s_1ms");
     g.sample_size(10);
-    for n in [1usize, 5, 20] {
+    for n in [1usize, 5, 20, 100] {
         let u = hover(n);
         g.bench_with_input(BenchmarkId::new("recursive", n), &n, |b, &n| {
             b.iter(|| {
