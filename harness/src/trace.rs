@@ -1,13 +1,12 @@
 //! The trace CSV of DESIGN.md §6 (reference: `docs/trace-format.md`), written so that a
 //! failed run never leaves a half-written file under the final name.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use slung_models::VehicleModel;
 use slung_plant::{Input, State};
 
+use crate::atomic_csv::AtomicCsv;
 use crate::HarnessError;
 
 /// The column names of a trace of `model`, in order.
@@ -60,48 +59,19 @@ pub fn row(model: &VehicleModel, state: &State, input: &Input, out: &mut Vec<f64
     }
 }
 
-/// Writes `DIR/<name>` through a temporary file renamed into place by [`finish`].
-/// Dropped without `finish`, the temporary becomes `<stem>.failed.csv`, so the previous
-/// complete trace (if any) is untouched and the partial one is plainly marked.
-///
-/// [`finish`]: TraceWriter::finish
+/// Writes the trace of one run through [`AtomicCsv`]: complete under its final name or
+/// not there at all (a failed run leaves `<stem>.failed.csv`).
 pub struct TraceWriter {
-    writer: Option<csv::Writer<BufWriter<File>>>,
-    tmp: PathBuf,
-    target: PathBuf,
-    failed: PathBuf,
+    csv: AtomicCsv,
     buffer: Vec<f64>,
-    text: Vec<String>,
-    rows: usize,
 }
 
 impl TraceWriter {
     /// Starts `path` for `model`, writing the header.
     pub fn create(path: &Path, model: &VehicleModel) -> Result<Self, HarnessError> {
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "trace".into());
-        let tmp = dir.join(format!(".{stem}.partial.csv"));
-        let failed = dir.join(format!("{stem}.failed.csv"));
-        let file = File::create(&tmp).map_err(|source| HarnessError::Io {
-            path: tmp.clone(),
-            what: "cannot create the trace",
-            source,
-        })?;
-        let mut writer = csv::Writer::from_writer(BufWriter::new(file));
-        writer
-            .write_record(columns(model))
-            .map_err(|e| csv_error(&tmp, e))?;
         Ok(Self {
-            writer: Some(writer),
-            tmp,
-            target: path.to_path_buf(),
-            failed,
+            csv: AtomicCsv::create(path, &columns(model), "trace")?,
             buffer: Vec::new(),
-            text: Vec::new(),
-            rows: 0,
         })
     }
 
@@ -113,62 +83,21 @@ impl TraceWriter {
         input: &Input,
     ) -> Result<(), HarnessError> {
         row(model, state, input, &mut self.buffer);
-        self.text.clear();
-        // Shortest representation that reads back to the same f64.
-        self.text.extend(self.buffer.iter().map(|v| format!("{v}")));
-        if let Some(w) = self.writer.as_mut() {
-            w.write_record(&self.text)
-                .map_err(|e| csv_error(&self.tmp, e))?;
-        }
-        self.rows += 1;
-        Ok(())
+        self.csv.write(&self.buffer)
     }
 
     /// Rows written so far.
     pub fn rows(&self) -> usize {
-        self.rows
+        self.csv.rows()
     }
 
     /// Flushes and moves the trace to its final name.
-    pub fn finish(mut self) -> Result<PathBuf, HarnessError> {
-        if let Some(w) = self.writer.take() {
-            let inner = w
-                .into_inner()
-                .map_err(|e| HarnessError::Other(format!("{}: {e}", self.tmp.display())))?;
-            let file = inner.into_inner().map_err(|e| HarnessError::Io {
-                path: self.tmp.clone(),
-                what: "cannot flush the trace",
-                source: e.into_error(),
-            })?;
-            file.sync_all().map_err(|source| HarnessError::Io {
-                path: self.tmp.clone(),
-                what: "cannot flush the trace",
-                source,
-            })?;
-        }
-        std::fs::rename(&self.tmp, &self.target).map_err(|source| HarnessError::Io {
-            path: self.target.clone(),
-            what: "cannot move the trace into place",
-            source,
-        })?;
-        Ok(self.target.clone())
+    pub fn finish(self) -> Result<PathBuf, HarnessError> {
+        self.csv.finish()
     }
 
     /// Where a failed run's partial trace ends up.
     pub fn failed_path(&self) -> &Path {
-        &self.failed
+        self.csv.failed_path()
     }
-}
-
-impl Drop for TraceWriter {
-    fn drop(&mut self) {
-        if let Some(w) = self.writer.take() {
-            drop(w);
-            let _ = std::fs::rename(&self.tmp, &self.failed);
-        }
-    }
-}
-
-fn csv_error(path: &Path, e: csv::Error) -> HarnessError {
-    HarnessError::Other(format!("{}: cannot write the trace: {e}", path.display()))
 }

@@ -50,7 +50,11 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
     // trace (docs/trace-format.md).
     let control_path = a.out.join("control.csv");
     let mut control = match instrumented_controller_for(&scenario) {
-        Some(c) => Some(ControlTraceWriter::create(&control_path, &c.columns())?),
+        Some(c) => Some(ControlTraceWriter::create(
+            &control_path,
+            &c.columns(),
+            "control trace",
+        )?),
         None => {
             // An open-loop run has none; one left by an earlier run here would be stale.
             if control_path.exists() {
