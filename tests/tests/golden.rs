@@ -1,5 +1,5 @@
-//! Golden snapshots (DESIGN.md §7): every shipped scenario on every plant that can run
-//! it, summarised by `slung_harness::summary` (metrics and a coarse trace every 0.1 s at
+//! Golden snapshots (DESIGN.md §7): every shipped scenario on both plants (the engine at
+//! the scenario's `[plant.rapier]` substeps), summarised by `slung_harness::summary` (metrics and a coarse trace every 0.1 s at
 //! six significant digits), compared exactly with `golden/`. Any change of behaviour
 //! fails here with a readable diff; review it with `cargo insta review` and commit it
 //! with the reason the new numbers are right. In CI (`CI=true`) insta writes nothing.
@@ -28,4 +28,9 @@ fn check(kind: PlantKind) {
 #[test]
 fn golden_analytic() {
     check(PlantKind::Analytic);
+}
+
+#[test]
+fn golden_rapier() {
+    check(PlantKind::Rapier);
 }
