@@ -154,6 +154,10 @@ impl Plant for AnalyticPlant {
         self.state.clone()
     }
 
+    fn read_state(&self, out: &mut State) {
+        out.clone_from(&self.state);
+    }
+
     fn step(&mut self, input: &Input, dt: f64) -> Result<(), PlantError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(PlantError::Input(format!(

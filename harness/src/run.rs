@@ -78,8 +78,10 @@ pub fn simulate(
     };
     let start = Instant::now();
     let mut input = Input::zero();
+    // One state buffer for the whole run: no allocation per control step.
+    let mut state = plant.state();
     for k in 0..scenario.steps {
-        let mut state = plant.state();
+        plant.read_state(&mut state);
         // Time on the grid exactly, whatever the plant accumulated.
         state.t = k as f64 * dt;
         input = controller.step(&state, dt)?;

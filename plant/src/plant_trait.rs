@@ -14,6 +14,12 @@ pub trait Plant {
     /// The current state, in the thesis frame.
     fn state(&self) -> State;
 
+    /// Writes the current state into `out`, reusing its allocation where the plant can
+    /// (the harness reads the state every control step).
+    fn read_state(&self, out: &mut State) {
+        *out = self.state();
+    }
+
     /// Advances by `dt` seconds with `input` held constant over the whole step.
     fn step(&mut self, input: &Input, dt: f64) -> Result<(), PlantError>;
 }
