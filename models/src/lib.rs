@@ -6,12 +6,14 @@
 //! (DESIGN.md §2). Models come from URDF files ([`load_urdf`], conventions in
 //! models/README.md) or inline scenario tables; [`generator`] writes URDF files.
 
+mod assembly;
 mod error;
 pub mod generator;
 pub mod thesis;
 pub mod urdf;
 mod vehicle_model;
 
+pub use assembly::{Carrier, Payload, PayloadAssembly};
 pub use error::ModelError;
 pub use urdf::{load_urdf, parse_urdf, read_urdf, UrdfVehicle};
 pub use vehicle_model::{CableLink, Quadrotor, Rotors, VehicleModel};

@@ -203,7 +203,11 @@ impl VehicleModel {
     }
 }
 
-fn positive(element: &str, quantity: &'static str, value: f64) -> Result<(), ModelError> {
+pub(crate) fn positive(
+    element: &str,
+    quantity: &'static str,
+    value: f64,
+) -> Result<(), ModelError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {

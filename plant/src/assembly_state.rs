@@ -1,0 +1,186 @@
+//! The state of a Ch. 4 payload assembly: the payload on SE(3), every cable link on S²
+//! and every vehicle's attitude on SO(3). A vehicle's position is not a state: it
+//! follows from the payload and its cable (thesis eq. `xi`).
+
+use slung_geometry::{orthogonality_error, unit_norm_error, Mat3, Vec3};
+use slung_models::PayloadAssembly;
+
+use crate::{LinkState, PlantError, RigidBodyState};
+
+/// The attitude of vehicle i and the state of its cable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CarrierState {
+    /// Rᵢ ∈ SO(3): vehicle body → inertial.
+    pub r: Mat3,
+    /// Ωᵢ: vehicle angular velocity, rad/s, its body frame.
+    pub omega: Vec3,
+    /// q_ij, ω_ij for j = 1…nᵢ, vehicle to payload; q_ij points from the vehicle toward
+    /// the payload (thesis §4.1), ω_ij inertial with q_ij · ω_ij = 0.
+    pub links: Vec<LinkState>,
+}
+
+/// The full state of an assembly at time t, thesis frame (e₃ down).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AssemblyState {
+    /// t, s.
+    pub t: f64,
+    /// x₀, v₀, R₀, Ω₀ of the payload.
+    pub payload: RigidBodyState,
+    /// One per vehicle, in model order.
+    pub carriers: Vec<CarrierState>,
+}
+
+/// Position and velocity of one point of the assembly, m and m/s, inertial frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointMotion {
+    /// Position, m.
+    pub x: Vec3,
+    /// Velocity, m/s.
+    pub v: Vec3,
+}
+
+impl AssemblyState {
+    /// Everything at rest, level (R₀ = Rᵢ = I), cables hanging straight up from the
+    /// payload (q_ij = e₃: each link points down from its vehicle), payload at `x0`.
+    pub fn hanging(model: &PayloadAssembly, x0: Vec3) -> Self {
+        Self {
+            t: 0.0,
+            payload: RigidBodyState::at_rest(x0),
+            carriers: model
+                .carriers
+                .iter()
+                .map(|c| CarrierState {
+                    r: Mat3::identity(),
+                    omega: Vec3::zeros(),
+                    links: vec![
+                        LinkState {
+                            q: Vec3::z(),
+                            omega: Vec3::zeros(),
+                        };
+                        c.cable.len()
+                    ],
+                })
+                .collect(),
+        }
+    }
+
+    /// The attachment point x₀ + R₀ρᵢ of vehicle i and its velocity
+    /// v₀ + R₀ Ω̂₀ ρᵢ.
+    pub fn attachment(&self, model: &PayloadAssembly, i: usize) -> PointMotion {
+        let p = &self.payload;
+        let rho = model.carriers[i].attachment;
+        PointMotion {
+            x: p.x + p.r * rho,
+            v: p.v + p.r * p.omega.cross(&rho),
+        }
+    }
+
+    /// x_ij = x₀ + R₀ρᵢ − Σ_{a>j} l_ia q_ia and its velocity, j = 1…nᵢ (thesis eq.
+    /// `xij`): the point masses of cable i, vehicle to payload.
+    pub fn link_points(&self, model: &PayloadAssembly, i: usize) -> Vec<PointMotion> {
+        let cable = &model.carriers[i].cable;
+        let links = &self.carriers[i].links;
+        let mut p = self.attachment(model, i);
+        let mut out = vec![p; cable.len()];
+        for j in (0..cable.len()).rev() {
+            out[j] = p;
+            p.x -= links[j].q * cable[j].length;
+            p.v -= links[j].q_dot() * cable[j].length;
+        }
+        out
+    }
+
+    /// xᵢ = x₀ + R₀ρᵢ − Σ_a l_ia q_ia and its velocity (thesis eq. `xi`): vehicle i.
+    pub fn vehicle_point(&self, model: &PayloadAssembly, i: usize) -> PointMotion {
+        let cable = &model.carriers[i].cable;
+        let links = &self.carriers[i].links;
+        let mut p = self.attachment(model, i);
+        for j in (0..cable.len()).rev() {
+            p.x -= links[j].q * cable[j].length;
+            p.v -= links[j].q_dot() * cable[j].length;
+        }
+        p
+    }
+
+    /// Vehicle i as a rigid body state (position and velocity from the cable).
+    pub fn vehicle(&self, model: &PayloadAssembly, i: usize) -> RigidBodyState {
+        let p = self.vehicle_point(model, i);
+        RigidBodyState {
+            x: p.x,
+            v: p.v,
+            r: self.carriers[i].r,
+            omega: self.carriers[i].omega,
+        }
+    }
+
+    /// True when every number is finite.
+    pub fn is_finite(&self) -> bool {
+        let fin = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        let b = &self.payload;
+        self.t.is_finite()
+            && fin(&b.x)
+            && fin(&b.v)
+            && b.r.iter().all(|c| c.is_finite())
+            && fin(&b.omega)
+            && self.carriers.iter().all(|c| {
+                c.r.iter().all(|v| v.is_finite())
+                    && fin(&c.omega)
+                    && c.links.iter().all(|l| fin(&l.q) && fin(&l.omega))
+            })
+    }
+
+    /// Checks that the state fits the model and lies on the configuration manifold
+    /// SO(3) × ℝ³ × SO(3)ⁿ × (S²)^{Σnᵢ} with tangent link rates, to `tol`.
+    pub fn check(&self, model: &PayloadAssembly, tol: f64) -> Result<(), PlantError> {
+        let err = |s: String| Err(PlantError::InitialState(s));
+        if !self.is_finite() {
+            return err("a component is NaN or infinite".into());
+        }
+        if self.carriers.len() != model.carriers.len() {
+            return err(format!(
+                "{} vehicle states for a model of {} vehicles",
+                self.carriers.len(),
+                model.carriers.len()
+            ));
+        }
+        let on_so3 = |name: &str, r: &Mat3| -> Result<(), PlantError> {
+            let e = orthogonality_error(r);
+            if e > tol || r.determinant() < 0.0 {
+                return Err(PlantError::InitialState(format!(
+                    "{name}: R is not a rotation (‖RᵀR − I‖ = {e:.3e}, det = {:.6})",
+                    r.determinant()
+                )));
+            }
+            Ok(())
+        };
+        on_so3(&model.payload.name, &self.payload.r)?;
+        for (c, m) in self.carriers.iter().zip(&model.carriers) {
+            on_so3(&m.quadrotor.name, &c.r)?;
+            if c.links.len() != m.cable.len() {
+                return err(format!(
+                    "{}: {} link states for a cable of {} links",
+                    m.quadrotor.name,
+                    c.links.len(),
+                    m.cable.len()
+                ));
+            }
+            for (l, lm) in c.links.iter().zip(&m.cable) {
+                let e = unit_norm_error(&l.q);
+                if e > tol {
+                    return err(format!(
+                        "{}: q is not a unit vector (|‖q‖ − 1| = {e:.3e})",
+                        lm.name
+                    ));
+                }
+                let along = l.q.dot(&l.omega);
+                if along.abs() > tol * (1.0 + l.omega.norm()) {
+                    return err(format!(
+                        "{}: ω is not tangent to q (q·ω = {along:.3e})",
+                        lm.name
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
