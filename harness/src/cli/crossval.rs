@@ -1,33 +1,56 @@
-//! `slung crossval SCENARIO`: the analytic plant against the engine at a ladder of step
-//! sizes, with a verdict and a report.
+//! `slung crossval SCENARIO… | --model FILE…`: the analytic plant against the engine at
+//! a ladder of step sizes, with a verdict and a report per scenario; several scenarios
+//! run in parallel, one per thread (rayon).
 
-use std::path::PathBuf;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use clap::Args;
+use rayon::prelude::*;
 use slung_analytic::{AnalyticOptions, AnalyticPlant};
 use slung_plant::PlantError;
 
-use crate::crossval::{run_study, write_report, Sample, StudyOptions};
+use crate::crossval::hover_swing::hover_and_swing;
+use crate::crossval::{run_study, write_report, Sample, Study, StudyOptions};
 use crate::plants::{self, engine_equivalent_model, PlantKind};
 use crate::scenario::Scenario;
 use crate::summary::round;
 use crate::HarnessError;
 
+/// The ladder of `--long`: what the CI-sized default is checked against by hand.
+pub const LONG_LADDER: [usize; 6] = [2, 4, 8, 16, 32, 64];
+
 /// Arguments of `slung crossval`.
 #[derive(Debug, Args)]
 pub struct CrossvalArgs {
-    /// The scenario file (TOML).
-    pub scenario: PathBuf,
+    /// Scenario files (TOML), or directories whose *.toml files are all cross-validated.
+    pub scenarios: Vec<PathBuf>,
+    /// A vehicle (URDF) to cross-validate on a generated hover-and-swing scenario; the
+    /// scenario is written to SCENARIO_DIR/<model>-hover-swing.toml. May be repeated.
+    #[arg(long)]
+    pub model: Vec<PathBuf>,
+    /// Where `--model` writes its scenario (default: OUT); e.g. `scenarios` to keep it
+    /// with the others and give it goldens.
+    #[arg(long)]
+    pub scenario_dir: Option<PathBuf>,
     /// Engine substeps per control step, increasing (default: the scenario's, else
     /// 1,2,4,8,16).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', conflicts_with = "long")]
     pub ladder: Vec<usize>,
+    /// The long ladder 2,4,…,64 (minutes per closed-loop scenario; not run in CI).
+    #[arg(long)]
+    pub long: bool,
     /// Compare up to this time, s (default: the scenario's, else derived).
     #[arg(long)]
     pub horizon: Option<f64>,
-    /// Where to write the report (crossval.md and SVG plots).
+    /// Where to write the report(s): crossval.md and SVG plots; with several scenarios
+    /// one subdirectory per scenario and summary.md.
     #[arg(long, default_value = "out/crossval")]
     pub out: PathBuf,
+    /// Scenarios run at once (default: one per core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
 }
 
 /// The reference of a cross-validation: the analytic plant on the model the engine
@@ -54,21 +77,26 @@ pub fn engine_plant(s: &Scenario, k: usize) -> Result<Box<dyn slung_plant::Plant
     plants::build(PlantKind::Rapier, &s)
 }
 
-/// Runs it; `Ok(true)` when every quantity passes.
-pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
-    let scenario = Scenario::load(&a.scenario)?;
-    let mut opts = StudyOptions::from_scenario(&scenario);
-    if !a.ladder.is_empty() {
-        if a.ladder.len() < 2 || a.ladder.contains(&0) || a.ladder.windows(2).any(|w| w[1] <= w[0])
-        {
+/// The study options of `scenario` with the command line's overrides.
+pub fn options_for(
+    scenario: &Scenario,
+    ladder: &[usize],
+    long: bool,
+    horizon: Option<f64>,
+) -> Result<StudyOptions, HarnessError> {
+    let mut opts = StudyOptions::from_scenario(scenario);
+    if long {
+        opts.ladder = LONG_LADDER.to_vec();
+    }
+    if !ladder.is_empty() {
+        if ladder.len() < 2 || ladder.contains(&0) || ladder.windows(2).any(|w| w[1] <= w[0]) {
             return Err(HarnessError::Other(format!(
-                "--ladder must list at least two increasing substep counts ≥ 1, got {:?}",
-                a.ladder
+                "--ladder must list at least two increasing substep counts ≥ 1, got {ladder:?}"
             )));
         }
-        opts.ladder = a.ladder.clone();
+        opts.ladder = ladder.to_vec();
     }
-    if let Some(h) = a.horizon {
+    if let Some(h) = horizon {
         if !(h.is_finite() && h > 0.0) {
             return Err(HarnessError::Other(format!(
                 "--horizon must be positive, got {h}"
@@ -76,35 +104,230 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
         }
         opts.horizon = Some(h);
     }
+    Ok(opts)
+}
+
+/// Cross-validates one scenario file, writing its report to `out`.
+pub fn crossval_file(
+    path: &Path,
+    ladder: &[usize],
+    long: bool,
+    horizon: Option<f64>,
+    out: &Path,
+) -> Result<(Study, PathBuf), HarnessError> {
+    let scenario = Scenario::load(path)?;
+    let opts = options_for(&scenario, ladder, long, horizon)?;
     let study = run_study(&scenario, &opts, &reference_samples, &engine_plant)
-        .map_err(|e| HarnessError::Other(format!("{}: {e}", a.scenario.display())))?;
-    let report = write_report(&study, &a.out)?;
-    println!(
+        .map_err(|e| HarnessError::Other(format!("{}: {e}", path.display())))?;
+    let report = write_report(&study, out)?;
+    Ok((study, report))
+}
+
+/// The lines `slung crossval` prints for one study.
+pub fn describe(study: &Study, report: &Path) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
         "{}: engine ladder {:?} against the analytic plant up to t = {} s",
         study.scenario,
         study.ladder,
         round(study.horizon)
     );
     for q in &study.quantities {
-        println!(
+        let _ = writeln!(
+            s,
             "  {:<28} gap {:>12} ≤ {:>12} ({}), order {:>6}  {}",
             q.name,
             round(q.gap),
             round(q.tolerance),
             q.tolerance_source,
-            q.orders
-                .last()
-                .copied()
-                .flatten()
+            q.order
                 .map(|p| format!("{p:.2}"))
                 .unwrap_or_else(|| "–".into()),
             if q.pass { "pass" } else { "FAIL" }
         );
     }
-    println!(
+    for o in &study.outcomes {
+        let _ = writeln!(
+            s,
+            "  {:<40} {:>12} {} on the analytic plant, {:>12} on the engine (h → 0)  {}",
+            o.name,
+            round(o.reference),
+            o.kind.unit(),
+            round(o.extrapolated),
+            match (o.judged, o.pass) {
+                (false, _) => "reported",
+                (true, true) => "pass",
+                (true, false) => "FAIL",
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
         "{}; report: {}",
         if study.pass { "PASS" } else { "FAIL" },
         report.display()
     );
-    Ok(study.pass)
+    s
+}
+
+/// The scenario files named by `paths`: files as given, directories expanded to their
+/// *.toml files in name order.
+pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, HarnessError> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let rd = std::fs::read_dir(p).map_err(|source| HarnessError::Io {
+                path: p.clone(),
+                what: "cannot list the directory",
+                source,
+            })?;
+            let mut files: Vec<PathBuf> = rd
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                return Err(HarnessError::Other(format!(
+                    "{}: no scenario (*.toml) in this directory",
+                    p.display()
+                )));
+            }
+            out.extend(files);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Writes `text` to `path` through a temporary file and a rename, so that an existing
+/// file is never left half-written.
+fn write_text_atomic(path: &Path, text: &str) -> Result<(), HarnessError> {
+    let tmp = path.with_extension("toml.tmp");
+    let io = |what: &'static str| {
+        move |source| HarnessError::Io {
+            path: path.to_path_buf(),
+            what,
+            source,
+        }
+    };
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(io("cannot create the directory"))?;
+    }
+    std::fs::write(&tmp, text).map_err(io("cannot write the scenario"))?;
+    std::fs::rename(&tmp, path).map_err(io("cannot move the scenario into place"))
+}
+
+/// One scenario of a parallel run: its file, its study and report (or why not), and its
+/// wall time in seconds.
+type SuiteEntry = (PathBuf, Result<(Study, PathBuf), HarnessError>, f64);
+
+/// Runs it; `Ok(true)` when every scenario passes.
+pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
+    let mut files = expand(&a.scenarios)?;
+    let scenario_dir = a.scenario_dir.clone().unwrap_or_else(|| a.out.clone());
+    for m in &a.model {
+        let (name, text) = hover_and_swing(m, &scenario_dir)?;
+        let path = scenario_dir.join(format!("{name}.toml"));
+        write_text_atomic(&path, &text)?;
+        println!(
+            "{}: wrote the hover-and-swing scenario {}",
+            m.display(),
+            path.display()
+        );
+        files.push(path);
+    }
+    if files.is_empty() {
+        return Err(HarnessError::Other(
+            "give a scenario file or directory, or --model FILE".into(),
+        ));
+    }
+    if files.len() == 1 {
+        let (study, report) = crossval_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)?;
+        print!("{}", describe(&study, &report));
+        return Ok(study.pass);
+    }
+
+    // Several: one scenario per thread, each report in its own directory.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| HarnessError::Other(format!("cannot start the worker threads: {e}")))?;
+    let start = Instant::now();
+    let results: Vec<SuiteEntry> = pool.install(|| {
+        files
+            .par_iter()
+            .map(|f| {
+                let t0 = Instant::now();
+                let stem = f.file_stem().map(|s| s.to_string_lossy().to_string());
+                let dir = a.out.join(stem.unwrap_or_else(|| "scenario".into()));
+                let r = crossval_file(f, &a.ladder, a.long, a.horizon, &dir);
+                (f.clone(), r, t0.elapsed().as_secs_f64())
+            })
+            .collect()
+    });
+    let wall = start.elapsed().as_secs_f64();
+    let mut summary = String::from(
+        "# Cross-validation summary\n\n| scenario | verdict | horizon (s) | wall time (s) | report |\n|---|---|---|---|---|\n",
+    );
+    let (mut passed, mut failed, mut errors) = (0, 0, Vec::new());
+    for (f, r, secs) in &results {
+        match r {
+            Ok((study, report)) => {
+                print!("{}", describe(study, report));
+                if study.pass {
+                    passed += 1;
+                } else {
+                    failed += 1;
+                }
+                let rel = report.strip_prefix(&a.out).unwrap_or(report);
+                let _ = writeln!(
+                    summary,
+                    "| {} | {} | {} | {secs:.1} | [{}]({}) |",
+                    study.scenario,
+                    if study.pass { "PASS" } else { "FAIL" },
+                    round(study.horizon),
+                    rel.display(),
+                    rel.display()
+                );
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                errors.push(format!("{}: {e}", f.display()));
+                let _ = writeln!(summary, "| {} | ERROR | – | {secs:.1} | – |", f.display());
+            }
+        }
+    }
+    let threads = pool.current_num_threads();
+    let _ = writeln!(
+        summary,
+        "\n{passed} passed, {failed} failed, {} errors; wall time {wall:.1} s on {threads} threads.",
+        errors.len()
+    );
+    let sp = a.out.join("summary.md");
+    std::fs::create_dir_all(&a.out).map_err(|source| HarnessError::Io {
+        path: a.out.clone(),
+        what: "cannot create the directory",
+        source,
+    })?;
+    std::fs::write(&sp, &summary).map_err(|source| HarnessError::Io {
+        path: sp.clone(),
+        what: "cannot write the summary",
+        source,
+    })?;
+    println!(
+        "{} scenarios: {passed} passed, {failed} failed, {} errors in {wall:.1} s on {threads} threads; summary: {}",
+        results.len(),
+        errors.len(),
+        sp.display()
+    );
+    if !errors.is_empty() {
+        return Err(HarnessError::Other(format!(
+            "{} scenario(s) could not be cross-validated:\n  {}",
+            errors.len(),
+            errors.join("\n  ")
+        )));
+    }
+    Ok(failed == 0)
 }

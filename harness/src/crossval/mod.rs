@@ -4,12 +4,18 @@
 //! a verdict against tolerances given in the scenario or derived from the study itself.
 //! The method is documented in `docs/crossval.md`.
 
+pub mod hover_swing;
+mod outcomes;
 mod quantities;
 mod report;
 mod sensitivity;
 mod study;
 
+pub use outcomes::{compare_outcomes, outcomes, OutcomeKind, OutcomeResult, SETTLING_BAND};
 pub use quantities::{compare, quantity_names, Kind, Sample};
 pub use report::write_report;
 pub use sensitivity::{reference_sensitivity, Sensitivity};
-pub use study::{run_study, samples as study_samples, QuantityResult, Study, StudyOptions};
+pub use study::{
+    horizon_tolerance, run_study, samples as study_samples, QuantityResult, Study, StudyOptions,
+    HORIZON_WINDOW,
+};

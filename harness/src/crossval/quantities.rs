@@ -40,6 +40,9 @@ pub struct Sample {
     pub state: State,
     /// The input held over the step starting there.
     pub input: Input,
+    /// The controller's diagnostics row there (the `control.csv` columns); empty for an
+    /// open loop.
+    pub control: Vec<f64>,
 }
 
 /// The compared quantities of `model`, in order, with their kinds.

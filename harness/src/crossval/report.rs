@@ -42,9 +42,12 @@ pub fn write_report(study: &Study, dir: &Path) -> Result<PathBuf, HarnessError> 
     }
     let _ = writeln!(
         md,
-        "\nHorizon: {} s — {}.\n\nReference sensitivity from: {}.\n",
+        "\nHorizon: {} s — {}. Gaps, uncertainties, sensitivities and orders are maxima over the final window [{} s, {} s] ({} of the horizon).\n\nReference sensitivity from: {}.\n",
         round(study.horizon),
         study.horizon_reason,
+        round(study.window_start),
+        round(study.horizon),
+        crate::crossval::HORIZON_WINDOW,
         if study.perturbations.is_empty() {
             "no perturbation applies".to_string()
         } else {
@@ -53,9 +56,9 @@ pub fn write_report(study: &Study, dir: &Path) -> Result<PathBuf, HarnessError> 
     );
     let _ = writeln!(
         md,
-        "| quantity | unit | error at horizon per rung | max (finest) | RMS (finest) | observed orders | extrapolated gap | uncertainty | sensitivity | tolerance | verdict |"
+        "| quantity | unit | max error over the final window, per rung | max (finest) | RMS (finest) | observed orders (pairs) | order (fit, 3 finest) | extrapolated gap | uncertainty | sensitivity | tolerance | verdict |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for q in &study.quantities {
         let n = q.at_horizon.len();
         let orders: Vec<String> = q
@@ -65,7 +68,7 @@ pub fn write_report(study: &Study, dir: &Path) -> Result<PathBuf, HarnessError> 
             .collect();
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ({}) | {}{} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ({}) | {}{} |",
             q.name,
             q.kind.unit(),
             q.at_horizon
@@ -76,6 +79,9 @@ pub fn write_report(study: &Study, dir: &Path) -> Result<PathBuf, HarnessError> 
             round(q.max[n - 1]),
             round(q.rms[n - 1]),
             orders.join(", "),
+            q.order
+                .map(|p| format!("{p:.2}"))
+                .unwrap_or_else(|| "–".into()),
             round(q.gap),
             round(q.uncertainty),
             round(q.sensitivity),
@@ -88,6 +94,41 @@ pub fn write_report(study: &Study, dir: &Path) -> Result<PathBuf, HarnessError> 
                 format!(": {}", q.note)
             },
         );
+    }
+    if !study.outcomes.is_empty() {
+        let _ = writeln!(
+            md,
+            "\n## Closed-loop outcomes\n\nThe outcomes the thesis judges its examples by, on the reference and on each engine rung; the engine's value extrapolated to h → 0 (a settling time is compared at the finest rung, to two output steps).{}\n",
+            if study.outcomes.iter().any(|o| !o.judged) {
+                " The run is longer than the comparison horizon, so they are reported, not judged."
+            } else {
+                ""
+            }
+        );
+        let _ = writeln!(md, "| outcome | unit | reference | engine per rung | extrapolated | uncertainty | tolerance | verdict |");
+        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+        for o in &study.outcomes {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                o.name,
+                o.kind.unit(),
+                round(o.reference),
+                o.rungs
+                    .iter()
+                    .map(|v| round(*v))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                round(o.extrapolated),
+                round(o.uncertainty),
+                round(o.tolerance),
+                match (o.judged, o.pass) {
+                    (false, _) => "reported",
+                    (true, true) => "pass",
+                    (true, false) => "FAIL",
+                }
+            );
+        }
     }
     let _ = writeln!(md, "\n## Error against time\n");
     for (kind, label) in KINDS {

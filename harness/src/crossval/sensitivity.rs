@@ -31,6 +31,16 @@ pub fn reference_sensitivity(
     reference: &dyn Fn(&Scenario) -> Result<Vec<Sample>, PlantError>,
 ) -> Result<Sensitivity, PlantError> {
     let mut variants: Vec<(String, Scenario)> = Vec::new();
+    {
+        // Every model has a vehicle: a closed loop that tumbles or saturates can be as
+        // sensitive to its attitude as a chain is to its last link.
+        let mut s = scenario.clone();
+        s.initial.body.r *= exp_so3(&(Vec3::x() * TILT));
+        variants.push((
+            format!("vehicle attitude rotated by {TILT:e} rad about b₁"),
+            s,
+        ));
+    }
     if let Some(last) = scenario.initial.links.last() {
         let mut s = scenario.clone();
         let q = last.q;

@@ -3,9 +3,11 @@
 
 use slung_plant::{Plant, PlantError};
 
+use super::outcomes::{compare_outcomes, outcomes, OutcomeResult};
 use super::quantities::{compare, component_distance, components, quantity_names, Kind, Sample};
 use super::sensitivity::{reference_sensitivity, Sensitivity};
-use crate::run::{controller_for, simulate};
+use crate::control::recorded_run::simulate_with_control;
+use crate::run::instrumented_controller_for;
 use crate::scenario::Scenario;
 use crate::HarnessError;
 
@@ -18,8 +20,20 @@ pub const ENGINE_ORDER: f64 = 1.0;
 /// Sensitivity budget for the derived horizon, as a fraction of the position tolerance.
 pub const HORIZON_BUDGET: f64 = 0.1;
 
-/// Default position tolerance when the scenario gives none, m (for the horizon rule).
-pub const DEFAULT_POSITION_TOLERANCE: f64 = 1e-5;
+/// The final fraction of the horizon over which gaps, uncertainties and orders are
+/// measured (maxima over [(1 − w) T, T]).
+pub const HORIZON_WINDOW: f64 = 0.1;
+
+/// The tolerance of each kind that the horizon rule budgets against when the scenario
+/// gives none: 1e-5 m and m/s; 1e-4 rad (a direction error δ moves the end of a 0.1 m
+/// link, the scale of the thesis cables, by 0.1 δ: 1e-4 rad is the 1e-5 m of the
+/// positions); 1e-4 rad/s and for the input (only positions and angles set the horizon).
+pub fn horizon_tolerance(kind: Kind) -> f64 {
+    match kind {
+        Kind::Position | Kind::Velocity => 1e-5,
+        Kind::Angle | Kind::Rate | Kind::Input => 1e-4,
+    }
+}
 
 /// Tolerance floor of each kind: below it a difference is round-off, not behaviour.
 pub fn floor(kind: Kind) -> f64 {
@@ -84,17 +98,22 @@ pub struct QuantityResult {
     pub name: String,
     /// Kind (unit).
     pub kind: Kind,
-    /// Error at the horizon, per rung.
+    /// Max error over the final window, per rung.
     pub at_horizon: Vec<f64>,
     /// Max error over [0, horizon], per rung.
     pub max: Vec<f64>,
     /// RMS error over [0, horizon], per rung.
     pub rms: Vec<f64>,
-    /// Observed order of each successive pair of rungs (at the horizon).
+    /// Observed order of each successive pair of rungs (of the max error over [0, horizon]).
     pub orders: Vec<Option<f64>>,
-    /// |Richardson extrapolation from the two finest rungs − reference| at the horizon.
+    /// The order the verdict uses: the least-squares slope over the three finest rungs
+    /// (the finest pair's with fewer rungs).
+    pub order: Option<f64>,
+    /// max over the final window of |Richardson extrapolation from the two finest rungs −
+    /// reference|.
     pub gap: f64,
-    /// |extrapolation from the two finest − from the next two|: what the data can resolve.
+    /// max over the final window of |extrapolation from the two finest − from the next two|:
+    /// what the data can resolve.
     pub uncertainty: f64,
     /// The reference's own sensitivity at the horizon.
     pub sensitivity: f64,
@@ -119,6 +138,8 @@ pub struct Study {
     pub steps: Vec<f64>,
     /// Horizon, s, and how it was chosen.
     pub horizon: f64,
+    /// Start of the final window over which gaps and orders are measured, s.
+    pub window_start: f64,
     /// Why this horizon.
     pub horizon_reason: String,
     /// Sample times up to the horizon.
@@ -129,18 +150,20 @@ pub struct Study {
     pub quantities: Vec<QuantityResult>,
     /// The perturbations used for the sensitivity.
     pub perturbations: Vec<String>,
-    /// Every quantity passed.
+    /// The closed loop's outcomes on both plants (empty for an open loop).
+    pub outcomes: Vec<OutcomeResult>,
+    /// Every quantity and outcome passed.
     pub pass: bool,
 }
 
-/// Samples of `scenario` on `plant`.
+/// Samples of `scenario` on `plant`, with the controller's diagnostics.
 pub fn samples(scenario: &Scenario, plant: &mut dyn Plant) -> Result<Vec<Sample>, HarnessError> {
-    let mut controller = controller_for(scenario);
     let mut out = Vec::new();
-    simulate(scenario, plant, controller.as_mut(), false, |s, u| {
+    simulate_with_control(scenario, plant, false, |s, u, c| {
         out.push(Sample {
             state: s.clone(),
             input: *u,
+            control: c.map(<[f64]>::to_vec).unwrap_or_default(),
         });
         Ok(())
     })?;
@@ -174,10 +197,6 @@ pub fn run_study(
     let times: Vec<f64> = nominal.iter().map(|s| s.state.t).collect();
 
     // The horizon.
-    let payload_pos = names
-        .iter()
-        .rposition(|(_, k)| *k == Kind::Position)
-        .unwrap_or(0);
     let (horizon_idx, horizon_reason) = match options.horizon {
         Some(h) => {
             let k = times
@@ -187,22 +206,45 @@ pub fn run_study(
             (k, format!("given in the scenario ({h} s)"))
         }
         None => {
-            let budget = HORIZON_BUDGET * options.position.unwrap_or(DEFAULT_POSITION_TOLERANCE);
-            let k = sens
-                .distance
-                .iter()
-                .position(|d| d[payload_pos] > budget)
-                .map(|k| k.saturating_sub(1))
+            // The first sample at which the reference's own sensitivity of any position or
+            // angle exceeds its budget; the horizon is the sample before it. Rates are
+            // left out: the stiff modes of a chain with tiny link inertia ring at high
+            // frequency in ω while the configuration is still reproducible, and the gap
+            // tolerance already allows 10 × the sensitivity of every quantity.
+            let budget = |kind: Kind| {
+                HORIZON_BUDGET
+                    * options
+                        .given(kind)
+                        .unwrap_or_else(|| horizon_tolerance(kind))
+            };
+            let first = sens.distance.iter().enumerate().find_map(|(k, d)| {
+                d.iter()
+                    .zip(&names)
+                    .position(|(x, (_, kind))| {
+                        matches!(kind, Kind::Position | Kind::Angle) && *x > budget(*kind)
+                    })
+                    .map(|q| (k, q))
+            });
+            let k = first
+                .map(|(k, _)| k.saturating_sub(1))
                 .unwrap_or(times.len() - 1)
                 .max(1.min(times.len() - 1));
-            (
-                k,
-                format!(
-                    "derived: the last sample where the reference's own sensitivity of `{}` \
-                     stays ≤ {budget:.1e} m ({} of the position tolerance)",
-                    names[payload_pos].0, HORIZON_BUDGET
+            let reason = match first {
+                Some((_, q)) => format!(
+                    "derived: the last sample before the reference's own sensitivity of `{}` \
+                     exceeds {:.1e} {} ({} of its tolerance)",
+                    names[q].0,
+                    budget(names[q].1),
+                    names[q].1.unit(),
+                    HORIZON_BUDGET
                 ),
-            )
+                None => format!(
+                    "derived: the whole run (the reference's own sensitivity of every \
+                     quantity stays within {} of its tolerance)",
+                    HORIZON_BUDGET
+                ),
+            };
+            (k, reason)
         }
     };
     let horizon = times[horizon_idx];
@@ -221,6 +263,7 @@ pub fn run_study(
 
     let nq = names.len();
     let mut errors = vec![vec![vec![0.0; horizon_idx + 1]; nq]; runs.len()];
+
     let mut buf = Vec::new();
     for (r, run) in runs.iter().enumerate() {
         for k in 0..=horizon_idx {
@@ -231,28 +274,48 @@ pub fn run_study(
         }
     }
 
-    // Richardson extrapolation at the horizon from the finest pairs.
-    let comps_ref = components(model, &nominal[horizon_idx]);
-    let comps: Vec<Vec<Vec<f64>>> = runs
-        .iter()
-        .map(|r| components(model, &r[horizon_idx]))
-        .collect();
+    // Richardson extrapolation from the finest pairs over the final window
+    // [(1 − HORIZON_WINDOW) T, T]: the gap and its uncertainty are maxima over it, like
+    // the errors whose order is observed. At one instant an oscillating error can be near
+    // a zero crossing and its Richardson estimate accidentally small or large; over all of
+    // [0, T] a closed loop's saturation switching (a kink in the command, e.g. sat_σ of an
+    // integral) puts O(1), non-converging spikes into rates and inputs at the switching
+    // times, which say nothing about the plants.
+    let window_start = times
+        .partition_point(|t| *t < (1.0 - HORIZON_WINDOW) * times[horizon_idx] - 1e-12)
+        .min(horizon_idx);
     let nr = runs.len();
-    let extrapolate = |fine: usize, coarse: usize, q: usize| -> Vec<f64> {
-        // Order p: X* ≈ X_fine + (X_fine − X_coarse) / (ratio^p − 1).
+    let nq_all = names.len();
+    let ratio_pow = |fine: usize, coarse: usize| -> f64 {
         let ratio = options.ladder[fine] as f64 / options.ladder[coarse] as f64;
-        let denom = ratio.powf(options.expected_order) - 1.0;
-        comps[fine][q]
-            .iter()
-            .zip(&comps[coarse][q])
-            .map(|(f, c)| f + (f - c) / denom)
-            .collect()
+        ratio.powf(options.expected_order) - 1.0
     };
+    // X* ≈ X_fine + (X_fine − X_coarse) / (ratio^p − 1).
+    let extrapolate = |f: &[f64], c: &[f64], denom: f64| -> Vec<f64> {
+        f.iter().zip(c).map(|(f, c)| f + (f - c) / denom).collect()
+    };
+    let mut gaps = vec![0.0_f64; nq_all];
+    let mut uncertainties = vec![if nr >= 3 { 0.0 } else { f64::NAN }; nq_all];
+    for k in window_start..=horizon_idx {
+        let comps_ref = components(model, &nominal[k]);
+        let c: Vec<Vec<Vec<f64>>> = (nr.saturating_sub(3)..nr)
+            .map(|r| components(model, &runs[r][k]))
+            .collect();
+        let m = c.len();
+        for (q, (_, kind)) in names.iter().enumerate() {
+            let is_attitude = q == 1;
+            let ext = extrapolate(&c[m - 1][q], &c[m - 2][q], ratio_pow(nr - 1, nr - 2));
+            gaps[q] = gaps[q].max(component_distance(is_attitude, *kind, &ext, &comps_ref[q]));
+            if m >= 3 {
+                let ext2 = extrapolate(&c[m - 2][q], &c[m - 3][q], ratio_pow(nr - 2, nr - 3));
+                uncertainties[q] =
+                    uncertainties[q].max(component_distance(is_attitude, *kind, &ext, &ext2));
+            }
+        }
+    }
 
     let mut quantities = Vec::new();
     for (q, (name, kind)) in names.iter().enumerate() {
-        let is_attitude = q == 1;
-        let at_horizon: Vec<f64> = (0..nr).map(|r| errors[r][q][horizon_idx]).collect();
         let max: Vec<f64> = (0..nr)
             .map(|r| errors[r][q].iter().copied().fold(0.0, f64::max))
             .collect();
@@ -262,21 +325,27 @@ pub fn run_study(
             })
             .collect();
         let fl = floor(*kind);
+        // Orders of the max error over the final window.
+        let at_window: Vec<f64> = (0..nr)
+            .map(|r| {
+                errors[r][q][window_start..]
+                    .iter()
+                    .copied()
+                    .fold(0.0, f64::max)
+            })
+            .collect();
         let orders: Vec<Option<f64>> = (1..nr)
             .map(|r| {
                 let ratio = options.ladder[r] as f64 / options.ladder[r - 1] as f64;
-                observed_order(at_horizon[r - 1], at_horizon[r], ratio, 10.0 * fl)
+                observed_order(at_window[r - 1], at_window[r], ratio, 10.0 * fl)
             })
             .collect();
-        let ext = extrapolate(nr - 1, nr - 2, q);
-        let gap = component_distance(is_attitude, *kind, &ext, &comps_ref[q]);
-        let uncertainty = if nr >= 3 {
-            let ext2 = extrapolate(nr - 2, nr - 3, q);
-            component_distance(is_attitude, *kind, &ext, &ext2)
-        } else {
-            f64::NAN
-        };
-        let sensitivity = sens.distance[horizon_idx][q];
+        let gap = gaps[q];
+        let uncertainty = uncertainties[q];
+        let sensitivity = sens.distance[window_start..=horizon_idx]
+            .iter()
+            .map(|d| d[q])
+            .fold(0.0, f64::max);
         let (tolerance, tolerance_source) = match options.given(*kind) {
             Some(t) => (t, "scenario"),
             None => (
@@ -290,9 +359,27 @@ pub fn run_study(
                 "derived",
             ),
         };
-        let last_order = orders.last().copied().flatten();
+        // The observed order on the finest rungs: the least-squares slope of ln e against
+        // ln h over the three finest (one pair's ratio is noisy in a closed loop).
+        let last_order = if nr >= 3 && at_window[nr - 3..].iter().all(|e| *e > 10.0 * fl) {
+            let pts: Vec<(f64, f64)> = (nr - 3..nr)
+                .map(|r| (steps[r].ln(), at_window[r].ln()))
+                .collect();
+            let mx = pts.iter().map(|p| p.0).sum::<f64>() / 3.0;
+            let my = pts.iter().map(|p| p.1).sum::<f64>() / 3.0;
+            let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+            let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+            Some(sxy / sxx)
+        } else {
+            orders.last().copied().flatten()
+        };
         let mut notes = Vec::new();
         let order_ok = match last_order {
+            // The input is the controller's output, a function of the state that may be
+            // discontinuous (rotor saturation in the mixer, projections, mode switches):
+            // it need not converge at the engine's order even when the state does. Its
+            // order is reported, its gap checked.
+            Some(_) if *kind == Kind::Input => true,
             Some(p) => {
                 let (lo, hi) = (
                     options.expected_order - ORDER_SLACK,
@@ -305,7 +392,7 @@ pub fn run_study(
                 ok
             }
             None => {
-                if at_horizon[nr - 1] <= 10.0 * fl {
+                if at_window[nr - 1] <= 10.0 * fl {
                     notes.push("errors at round-off level".into());
                 }
                 true
@@ -318,10 +405,11 @@ pub fn run_study(
         quantities.push(QuantityResult {
             name: name.clone(),
             kind: *kind,
-            at_horizon,
+            at_horizon: at_window,
             max,
             rms,
             orders,
+            order: last_order,
             gap,
             uncertainty,
             sensitivity,
@@ -331,17 +419,36 @@ pub fn run_study(
             note: notes.join("; "),
         });
     }
-    let pass = quantities.iter().all(|q| q.pass);
+    // The thesis' outcomes, for a closed loop.
+    let outcomes = match instrumented_controller_for(scenario) {
+        Some(c) => {
+            let cols = c.columns();
+            let reference = outcomes(&nominal, &cols);
+            let rungs: Vec<_> = runs.iter().map(|r| outcomes(r, &cols)).collect();
+            compare_outcomes(
+                &reference,
+                &rungs,
+                &options.ladder,
+                options.expected_order,
+                scenario.control_step * scenario.output_every as f64,
+                horizon_idx + 1 == times.len(),
+            )
+        }
+        None => Vec::new(),
+    };
+    let pass = quantities.iter().all(|q| q.pass) && outcomes.iter().all(|o| o.pass);
     Ok(Study {
         scenario: scenario.name.clone(),
         ladder: options.ladder.clone(),
         steps,
         horizon,
         horizon_reason,
+        window_start: times[window_start],
         times: times[..=horizon_idx].to_vec(),
         errors,
         quantities,
         perturbations: sens.perturbations,
+        outcomes,
         pass,
     })
 }
