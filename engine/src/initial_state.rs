@@ -108,15 +108,33 @@ fn missing(vehicle: &Vehicle) -> PlantError {
 
 /// World rotation of multibody link `id` from the last forward kinematics.
 fn link_rotation(mb: &Multibody, id: usize, vehicle: &Vehicle) -> Result<Rotation, PlantError> {
+    world_rotation(mb, id, || missing(vehicle))
+}
+
+fn assembly(mb: &Multibody, id: usize, vehicle: &Vehicle) -> Result<usize, PlantError> {
+    spherical_dofs(mb, id, || missing(vehicle))
+}
+
+/// World rotation of multibody link `id` from the last forward kinematics; `lost` is the
+/// error when the link does not exist.
+pub(crate) fn world_rotation(
+    mb: &Multibody,
+    id: usize,
+    lost: impl Fn() -> PlantError,
+) -> Result<Rotation, PlantError> {
     mb.link(id)
         .map(|l| l.local_to_world().rotation)
-        .ok_or_else(|| missing(vehicle))
+        .ok_or_else(lost)
 }
 
 /// Where link `id`'s degrees of freedom start in the generalised vectors; a spherical
 /// joint has three, all angular.
-fn assembly(mb: &Multibody, id: usize, vehicle: &Vehicle) -> Result<usize, PlantError> {
-    let link = mb.link(id).ok_or_else(|| missing(vehicle))?;
+pub(crate) fn spherical_dofs(
+    mb: &Multibody,
+    id: usize,
+    lost: impl Fn() -> PlantError,
+) -> Result<usize, PlantError> {
+    let link = mb.link(id).ok_or_else(lost)?;
     let ndofs = link.joint().ndofs();
     if ndofs != 3 {
         return Err(PlantError::Unsupported(format!(

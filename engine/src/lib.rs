@@ -25,6 +25,7 @@
 //! terms). Compare it with the analytic plant by a convergence study, never by one fixed
 //! tolerance (DESIGN.md §4, §5; `docs/engine-convergence.md`).
 
+pub mod assembly;
 mod boundary;
 mod build;
 mod forcing;
@@ -35,6 +36,7 @@ mod plant;
 mod readback;
 mod settings;
 
+pub use assembly::{engine_equivalent_assembly, RapierAssemblyPlant};
 pub use mass::engine_equivalent_model;
 pub use options::EngineOptions;
 pub use plant::RapierPlant;

@@ -22,7 +22,13 @@ pub(crate) const LINK_AXIS: Vector = Vector::NEG_Z;
 /// inertia goes through rapier's eigen-decomposition (which then picks the principal
 /// frame).
 pub(crate) fn quadrotor(q: &Quadrotor) -> MassProperties {
-    let j = inertia_to_engine(&q.inertia);
+    rigid_body(q.mass, &q.inertia)
+}
+
+/// A rigid body of `mass` with the thesis body-frame inertia `inertia` about its centre
+/// of mass, which is the body frame's origin (the quadrotor; an assembly's payload).
+pub(crate) fn rigid_body(mass: Real, inertia: &slung_geometry::Mat3) -> MassProperties {
+    let j = inertia_to_engine(inertia);
     let diagonal = j.x_axis.y == 0.0
         && j.x_axis.z == 0.0
         && j.y_axis.x == 0.0
@@ -32,11 +38,11 @@ pub(crate) fn quadrotor(q: &Quadrotor) -> MassProperties {
     if diagonal {
         MassProperties::new(
             Vector::ZERO,
-            q.mass,
+            mass,
             Vector::new(j.x_axis.x, j.y_axis.y, j.z_axis.z),
         )
     } else {
-        MassProperties::with_inertia_matrix(Vector::ZERO, q.mass, j)
+        MassProperties::with_inertia_matrix(Vector::ZERO, mass, j)
     }
 }
 

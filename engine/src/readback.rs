@@ -119,18 +119,34 @@ fn lost(vehicle: &Vehicle) -> PlantError {
 }
 
 fn pose(mb: &Multibody, id: usize, vehicle: &Vehicle) -> Result<Pose, PlantError> {
-    mb.link(id)
-        .map(|l| *l.local_to_world())
-        .ok_or_else(|| lost(vehicle))
+    link_pose(mb, id, || lost(vehicle))
 }
 
-/// Pose, centre-of-mass velocity and angular velocity of multibody link `id`.
 fn twist(
     mb: &Multibody,
     id: usize,
     vehicle: &Vehicle,
 ) -> Result<(Pose, Vector, Vector), PlantError> {
-    let p = pose(mb, id, vehicle)?;
+    link_twist(mb, id, || lost(vehicle))
+}
+
+/// The world pose of multibody link `id` from the last forward kinematics; `lost` is the
+/// error when the link does not exist.
+pub(crate) fn link_pose(
+    mb: &Multibody,
+    id: usize,
+    lost: impl Fn() -> PlantError,
+) -> Result<Pose, PlantError> {
+    mb.link(id).map(|l| *l.local_to_world()).ok_or_else(lost)
+}
+
+/// Pose, centre-of-mass velocity and angular velocity of multibody link `id`.
+pub(crate) fn link_twist(
+    mb: &Multibody,
+    id: usize,
+    lost: impl Fn() -> PlantError,
+) -> Result<(Pose, Vector, Vector), PlantError> {
+    let p = link_pose(mb, id, lost)?;
     let j = mb.body_jacobian(id);
     let gv = mb.generalized_velocity();
     if j.ncols() != gv.len() {

@@ -56,7 +56,19 @@ fn check_model_accepts_every_shipped_model() {
         assert!(out.contains("rapier    yes"), "{out}");
         seen += 1;
     }
-    assert!(seen >= 3);
+    assert!(seen >= 6);
+}
+
+#[test]
+fn check_model_describes_an_assembly() {
+    let path = models_dir().join("ch4-box.urdf");
+    let o = slung(&["check-model", path.to_str().unwrap()]);
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{out}{}", text(&o.stderr));
+    assert!(out.contains("4 quadrotors carrying one payload"), "{out}");
+    // M_T = 0.5 + 4 (0.755 + 5 · 0.01) = 3.72 kg.
+    assert!(out.contains("total mass M_T     3.72 kg"), "{out}");
+    assert!(out.contains("analytic  yes"), "{out}");
 }
 
 #[test]
@@ -413,4 +425,39 @@ length = 0.1
             "{name}: the URDF and inline traces differ"
         );
     }
+}
+
+#[test]
+fn model_writes_an_assembly_that_check_model_accepts() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("three.urdf");
+    let o = slung(&[
+        "model",
+        "--vehicles",
+        "3",
+        "--cable-links",
+        "1,2,3",
+        "--link-mass",
+        "0.02",
+        "--link-length",
+        "0.3",
+        "--payload-mass",
+        "0.4",
+        "--payload-box",
+        "0.6,0.6,0.1",
+        "--attach",
+        "0.3,0,-0.05,-0.15,0.26,-0.05,-0.15,-0.26,-0.05",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("3 quadrotor(s), 6 cable link(s)"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = slung(&["check-model", path.to_str().unwrap()]);
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{out}{}", text(&o.stderr));
+    assert!(out.contains("3 quadrotors carrying one payload"), "{out}");
 }

@@ -1,4 +1,5 @@
-//! Writing vehicles as URDF, so that nobody writes a 50-link chain by hand.
+//! Writing vehicles as URDF, so that nobody writes a 50-link chain by hand; and payload
+//! assemblies of several vehicles (thesis Ch. 4, [`AssemblySpec`]).
 //!
 //! [`VehicleSpec`] is a builder: start from a thesis vehicle or an explicit quadrotor,
 //! give the cable (uniform or per link), and get the [`VehicleModel`] or its URDF text.
@@ -24,6 +25,14 @@
 
 use std::collections::HashSet;
 use std::fmt::Write as _;
+
+// Assemblies (thesis Ch. 4) share the number and escaping helpers below.
+#[path = "generator_assembly.rs"]
+mod assembly;
+pub use assembly::{
+    write_assembly_urdf, write_assembly_urdf_with_notes, AssemblySpec, CarrierSpec, PayloadShape,
+    PayloadSpec,
+};
 
 use slung_geometry::frames::{convert_inertia, convert_vector};
 

@@ -10,12 +10,16 @@ mod assembly;
 mod error;
 pub mod generator;
 pub mod thesis;
+pub mod thesis_ch4;
 pub mod urdf;
 mod vehicle_model;
 
 pub use assembly::{Carrier, Payload, PayloadAssembly};
 pub use error::ModelError;
-pub use urdf::{load_urdf, parse_urdf, read_urdf, UrdfVehicle};
+pub use urdf::{
+    load_assembly_urdf, load_urdf, parse_assembly_urdf, parse_urdf, read_assembly_urdf, read_urdf,
+    urdf_kind, urdf_kind_of, UrdfAssembly, UrdfKind, UrdfVehicle,
+};
 pub use vehicle_model::{CableLink, Quadrotor, Rotors, VehicleModel};
 
 /// Standard gravity used throughout the thesis and slung, m/s².

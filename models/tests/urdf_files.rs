@@ -6,7 +6,10 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Matrix3, Vector3};
 use slung_models::generator::{write_urdf, LinkSpec, VehicleSpec};
 use slung_models::thesis::ThesisVehicle;
-use slung_models::{load_urdf, parse_urdf, read_urdf, VehicleModel, GRAVITY};
+use slung_models::{
+    load_urdf, parse_urdf, read_assembly_urdf, read_urdf, urdf_kind, UrdfKind, VehicleModel,
+    GRAVITY,
+};
 
 fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
@@ -24,13 +27,22 @@ fn every_urdf_in_models_loads_and_validates() {
         if path.extension().and_then(|e| e.to_str()) != Some("urdf") {
             continue;
         }
-        let v = read_urdf(&path).unwrap_or_else(|e| panic!("{e}"));
-        v.model.validate().unwrap();
-        assert!(v.has_extension, "{}: no <slung:vehicle>", path.display());
-        assert_eq!(v.joints.len(), v.model.link_count());
+        match urdf_kind(&path).unwrap_or_else(|e| panic!("{e}")) {
+            UrdfKind::Vehicle => {
+                let v = read_urdf(&path).unwrap_or_else(|e| panic!("{e}"));
+                v.model.validate().unwrap();
+                assert!(v.has_extension, "{}: no <slung:vehicle>", path.display());
+                assert_eq!(v.joints.len(), v.model.link_count());
+            }
+            UrdfKind::Assembly => {
+                let a = read_assembly_urdf(&path).unwrap_or_else(|e| panic!("{e}"));
+                a.model.validate().unwrap();
+                assert_eq!(a.vehicle_joints.len(), a.model.vehicle_count());
+            }
+        }
         seen += 1;
     }
-    assert!(seen >= 3, "found only {seen} URDF files in models/");
+    assert!(seen >= 6, "found only {seen} URDF files in models/");
 }
 
 #[test]

@@ -6,7 +6,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 use nalgebra::Matrix3;
-use slung_models::{read_urdf, UrdfVehicle, GRAVITY};
+use slung_models::{
+    read_assembly_urdf, read_urdf, urdf_kind, UrdfAssembly, UrdfKind, UrdfVehicle, GRAVITY,
+};
 
 use crate::HarnessError;
 
@@ -21,9 +23,109 @@ pub struct CheckModelArgs {
 /// and the line.
 pub fn execute(a: CheckModelArgs) -> Result<(), HarnessError> {
     // The loader's message already starts with the file name (and line).
-    let v = read_urdf(&a.file).map_err(|e| HarnessError::Other(e.to_string()))?;
-    print!("{}", report(&a.file.display().to_string(), &v));
+    let err = |e: slung_models::ModelError| HarnessError::Other(e.to_string());
+    let file = a.file.display().to_string();
+    match urdf_kind(&a.file).map_err(err)? {
+        UrdfKind::Vehicle => {
+            let v = read_urdf(&a.file).map_err(err)?;
+            print!("{}", report(&file, &v));
+        }
+        UrdfKind::Assembly => {
+            let v = read_assembly_urdf(&a.file).map_err(err)?;
+            v.model.validate().map_err(|e| HarnessError::Model {
+                path: a.file.clone(),
+                message: e.to_string(),
+            })?;
+            print!("{}", assembly_report(&file, &v));
+        }
+    }
     Ok(())
+}
+
+/// The printed description of a loaded assembly (thesis Ch. 4).
+pub fn assembly_report(file: &str, v: &UrdfAssembly) -> String {
+    let m = &v.model;
+    let p = &m.payload;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{file}: assembly \"{}\" is valid: {} quadrotors carrying one payload (thesis Ch. 4)",
+        m.name,
+        m.vehicle_count()
+    );
+    let _ = writeln!(
+        s,
+        "frames: thesis body frames (b3 down); the URDF is z up\n\njoint tree (payload to vehicles):"
+    );
+    let _ = writeln!(s, "  {}  (payload, root)", p.name);
+    for (c, (joints, vj)) in m
+        .carriers
+        .iter()
+        .zip(v.cable_joints.iter().zip(&v.vehicle_joints))
+    {
+        let mut depth = 1;
+        for (l, j) in c.cable.iter().zip(joints).rev() {
+            let _ = writeln!(
+                s,
+                "  {}└─ {} (spherical) ─ {}",
+                "   ".repeat(depth - 1),
+                j,
+                l.name
+            );
+            depth += 1;
+        }
+        let _ = writeln!(
+            s,
+            "  {}└─ {} (spherical) ─ {} (vehicle)",
+            "   ".repeat(depth - 1),
+            vj,
+            c.quadrotor.name
+        );
+    }
+    let _ = writeln!(s, "\npayload \"{}\":", p.name);
+    let _ = writeln!(s, "  mass m₀           {} kg", short(p.mass));
+    s.push_str(&matrix("  inertia J₀        ", &p.inertia, " kg m²"));
+    let _ = writeln!(
+        s,
+        "\n    i  vehicle        mass kg  J diag kg m²                      links  cable kg  cable m  ρᵢ (payload frame) m"
+    );
+    for (i, c) in m.carriers.iter().enumerate() {
+        let q = &c.quadrotor;
+        let r = c.attachment;
+        let _ = writeln!(
+            s,
+            "  {:>3}  {:<12} {:>8}  [{}, {}, {}]  {:>5}  {:>8}  {:>7}  [{}, {}, {}]",
+            i + 1,
+            q.name,
+            short(q.mass),
+            short(q.inertia[(0, 0)]),
+            short(q.inertia[(1, 1)]),
+            short(q.inertia[(2, 2)]),
+            c.cable.len(),
+            short(c.cable.iter().map(|l| l.mass).sum()),
+            short(c.cable_length()),
+            short(r.x),
+            short(r.y),
+            short(r.z)
+        );
+    }
+    let _ = writeln!(s, "\ntotal mass M_T     {} kg", short(m.total_mass()));
+    let _ = writeln!(
+        s,
+        "hover thrust       {} N in total (M_T g, g = {GRAVITY} m/s²)",
+        short(m.hover_thrust())
+    );
+    s.push_str("\nplants:\n");
+    match m.analytic_limitation() {
+        None => s.push_str(
+            "  analytic  yes (Prop. 4.1, derived from the Lagrangian: docs/derivation-ch4.md)\n",
+        ),
+        Some(why) => {
+            let _ = writeln!(s, "  analytic  no: {why}");
+        }
+    }
+    s.push_str("  rapier    yes (one multibody tree rooted at the payload)\n");
+    s
 }
 
 /// The printed description of a loaded vehicle.

@@ -11,11 +11,11 @@ use crate::vehicle_model::check_inertia;
 use crate::{CableLink, ModelError, Quadrotor, VehicleModel};
 
 /// Relative tolerance for "zero" offsets and "equal" moments written in decimal.
-const REL_TOL: f64 = 1e-9;
+pub(crate) const REL_TOL: f64 = 1e-9;
 
 /// The inertia tensor of a link about its centre of mass in the link frame (URDF, z up):
 /// the `<inertia>` is given in the frame of `<inertial><origin>`, rotated by its rpy.
-fn link_frame_inertia(inertial: &urdf_rs::Inertial) -> Matrix3<f64> {
+pub(crate) fn link_frame_inertia(inertial: &urdf_rs::Inertial) -> Matrix3<f64> {
     let i = &inertial.inertia;
     let j = Matrix3::new(
         i.ixx, i.ixy, i.ixz, //
@@ -34,7 +34,7 @@ fn link_frame_inertia(inertial: &urdf_rs::Inertial) -> Matrix3<f64> {
     (out + out.transpose()) * 0.5
 }
 
-fn is_zero(v: f64, scale: f64) -> bool {
+pub(crate) fn is_zero(v: f64, scale: f64) -> bool {
     v.abs() <= REL_TOL * scale.abs().max(f64::MIN_POSITIVE)
 }
 
@@ -136,28 +136,31 @@ pub(crate) fn vehicle_model(
         cable,
     };
     // Whatever the checks above did not catch, with the element's line where it has one.
-    model.validate().map_err(|e| {
-        let (element, problem) = match &e {
-            ModelError::NotPositive { element, .. }
-            | ModelError::BadInertia { element, .. }
-            | ModelError::Invalid { element, .. } => {
-                let msg = e.to_string();
-                let problem = msg
-                    .strip_prefix(&format!("{element}: "))
-                    .unwrap_or(&msg)
-                    .to_string();
-                (element.clone(), problem)
-            }
-            other => (String::new(), other.to_string()),
-        };
-        ix.err(ix.link_line(&element), link_el(&element), problem)
-    })?;
+    model.validate().map_err(|e| in_file(e, ix))?;
     Ok(model)
+}
+
+/// A model error placed in the file: at the line of the link it names.
+pub(crate) fn in_file(e: ModelError, ix: &Index) -> ModelError {
+    let (element, problem) = match &e {
+        ModelError::NotPositive { element, .. }
+        | ModelError::BadInertia { element, .. }
+        | ModelError::Invalid { element, .. } => {
+            let msg = e.to_string();
+            let problem = msg
+                .strip_prefix(&format!("{element}: "))
+                .unwrap_or(&msg)
+                .to_string();
+            (element.clone(), problem)
+        }
+        other => (String::new(), other.to_string()),
+    };
+    ix.err(ix.link_line(&element), link_el(&element), problem)
 }
 
 /// Joint frames are parallel to their parent's: a spherical joint's rest orientation does
 /// not change the dynamics, and the convention "links hang along −z" is then one frame.
-fn check_no_rotation(joint: &urdf_rs::Joint, ix: &Index) -> Result<(), ModelError> {
+pub(crate) fn check_no_rotation(joint: &urdf_rs::Joint, ix: &Index) -> Result<(), ModelError> {
     let rpy = joint.origin.rpy.0;
     if rpy.iter().any(|&a| a != 0.0) {
         return Err(ix.err(
@@ -183,7 +186,6 @@ fn cable_link(
     let el = link_el(&link.name);
     let lines = ix.links.get(&link.name);
     let origin_line = lines.map(|l| l.inertial_origin);
-    let inertia_line = lines.map(|l| l.inertia);
 
     // Centre of mass on the link axis, below the inboard joint: (0, 0, −c).
     let [ox, oy, oz] = link.inertial.origin.xyz.0;
@@ -278,6 +280,24 @@ fn cable_link(
         ));
     }
 
+    let (perp, axial) = axisymmetric_inertia(link, ix)?;
+    Ok(CableLink {
+        name: link.name.clone(),
+        mass: link.inertial.mass.value,
+        length,
+        inertia: perp,
+        axial_inertia: axial,
+        center_of_mass,
+    })
+}
+
+/// The (perpendicular, axial) moments of a cable link about its centre of mass.
+pub(crate) fn axisymmetric_inertia(
+    link: &urdf_rs::Link,
+    ix: &Index,
+) -> Result<(f64, f64), ModelError> {
+    let el = link_el(&link.name);
+    let inertia_line = ix.links.get(&link.name).map(|l| l.inertia);
     // Inertia about the centre of mass: symmetric about the link axis (z), positive
     // semi-definite (zero is a point mass), principal moments obeying the triangle
     // inequality.
@@ -322,12 +342,5 @@ fn cable_link(
             ),
         ));
     }
-    Ok(CableLink {
-        name: link.name.clone(),
-        mass: link.inertial.mass.value,
-        length,
-        inertia: perp,
-        axial_inertia: axial,
-        center_of_mass,
-    })
+    Ok((perp, axial))
 }

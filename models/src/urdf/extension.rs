@@ -74,6 +74,15 @@ pub(crate) fn read(doc: &Document<'_>, ix: &Index) -> Result<Extension, ModelErr
             }
             continue; // someone else's extension
         }
+        if node.tag_name().name() == "assembly" {
+            return Err(ix.err(
+                line,
+                "<slung:assembly>",
+                "this file is a payload assembly (thesis Ch. 4: several quadrotors carrying \
+                 one payload), not a single vehicle: load it with load_assembly_urdf \
+                 (urdf_kind tells the two apart)",
+            ));
+        }
         if node.tag_name().name() != "vehicle" {
             return Err(ix.err(
                 line,
@@ -164,7 +173,7 @@ pub(crate) fn read(doc: &Document<'_>, ix: &Index) -> Result<Extension, ModelErr
     Ok(ext)
 }
 
-fn rotors(ix: &Index, node: Node<'_, '_>) -> Result<Rotors, ModelError> {
+pub(crate) fn rotors(ix: &Index, node: Node<'_, '_>) -> Result<Rotors, ModelError> {
     let el = "<slung:rotors>";
     let line = Some(ix.line(node));
     known_attributes(
@@ -271,7 +280,12 @@ fn rotors(ix: &Index, node: Node<'_, '_>) -> Result<Rotors, ModelError> {
     })
 }
 
-fn attr_number(ix: &Index, node: Node<'_, '_>, attr: &str, el: &str) -> Result<f64, ModelError> {
+pub(crate) fn attr_number(
+    ix: &Index,
+    node: Node<'_, '_>,
+    attr: &str,
+    el: &str,
+) -> Result<f64, ModelError> {
     let line = Some(ix.line(node));
     let v = node
         .attribute(attr)
@@ -279,7 +293,7 @@ fn attr_number(ix: &Index, node: Node<'_, '_>, attr: &str, el: &str) -> Result<f
     parse_finite(v).map_err(|p| ix.err(line, el, format!("{attr}: {p}")))
 }
 
-fn known_attributes(
+pub(crate) fn known_attributes(
     ix: &Index,
     node: Node<'_, '_>,
     el: &str,

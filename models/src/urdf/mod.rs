@@ -18,9 +18,18 @@
 //!   (arm length, torque coefficient, thrust limits, layout and spin) and the last link's
 //!   length.
 //!
+//! Assemblies (thesis Ch. 4: several quadrotors carrying one payload) have their own
+//! loader, [`load_assembly_urdf`]: the payload is the root link, one chain of spherical
+//! joints per vehicle runs payload → link nᵢ → … → link 1 → quadrotor (a leaf, joined at
+//! its centre of mass), and a `<slung:assembly>` element marks the file as one.
+//! [`urdf_kind`] tells the two kinds of file apart.
+//!
 //! Every problem is a [`ModelError::InFile`] naming the file, the line where roxmltree
 //! knows it, the link or joint, and what is wrong; nothing here panics on bad input.
 
+mod assembly_build;
+mod assembly_ext;
+mod assembly_tree;
 mod build;
 mod extension;
 mod source;
@@ -30,7 +39,7 @@ use std::path::Path;
 
 pub use extension::{EXTENSION_NAMESPACE, THESIS_ROTOR_LAYOUT};
 
-use crate::{ModelError, VehicleModel};
+use crate::{ModelError, PayloadAssembly, VehicleModel};
 
 /// A loaded URDF vehicle: the model and what else the file says that the model does not
 /// keep (joint names, for reports).
@@ -44,6 +53,112 @@ pub struct UrdfVehicle {
     pub has_extension: bool,
 }
 
+/// A loaded URDF assembly: the model and the joint names (for reports).
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfAssembly {
+    /// The model, thesis frame.
+    pub model: PayloadAssembly,
+    /// Per vehicle, the joint above each cable link in model order (vehicle → payload):
+    /// `cable_joints[i][j]` holds `model.carriers[i].cable[j]`.
+    pub cable_joints: Vec<Vec<String>>,
+    /// Per vehicle, the joint that holds the quadrotor (at the vehicle end of link 1).
+    pub vehicle_joints: Vec<String>,
+}
+
+/// What a URDF file describes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UrdfKind {
+    /// One quadrotor with its cable ([`load_urdf`]).
+    Vehicle,
+    /// Several quadrotors carrying one payload ([`load_assembly_urdf`]).
+    Assembly,
+}
+
+/// Whether the file at `path` is a single vehicle or an assembly: an assembly has a
+/// `<slung:assembly>` element under `<robot>` (models/README.md). Only the XML is read; the
+/// loader of that kind checks the rest.
+pub fn urdf_kind(path: &Path) -> Result<UrdfKind, ModelError> {
+    let file = path.display().to_string();
+    let text = read_text(path, &file)?;
+    urdf_kind_of(&text, &file)
+}
+
+/// [`urdf_kind`] of URDF text; `file` names it in errors.
+pub fn urdf_kind_of(text: &str, file: &str) -> Result<UrdfKind, ModelError> {
+    let doc = source::parse_document(text, file)?;
+    let assembly = doc.root_element().children().any(|n| {
+        n.is_element()
+            && n.tag_name().namespace() == Some(EXTENSION_NAMESPACE)
+            && n.tag_name().name() == "assembly"
+    });
+    Ok(if assembly {
+        UrdfKind::Assembly
+    } else {
+        UrdfKind::Vehicle
+    })
+}
+
+/// Loads an assembly (thesis Ch. 4) from a URDF file.
+pub fn load_assembly_urdf(path: &Path) -> Result<PayloadAssembly, ModelError> {
+    read_assembly_urdf(path).map(|a| a.model)
+}
+
+/// Loads an assembly from a URDF file, with its joint names.
+pub fn read_assembly_urdf(path: &Path) -> Result<UrdfAssembly, ModelError> {
+    let file = path.display().to_string();
+    let text = read_text(path, &file)?;
+    parse_assembly(&text, &file, &stem(path, "assembly"))
+}
+
+/// Parses assembly URDF text; `file` names it in errors (and is the model name when
+/// `<robot>` has none).
+pub fn parse_assembly_urdf(text: &str, file: &str) -> Result<UrdfAssembly, ModelError> {
+    parse_assembly(text, file, file)
+}
+
+fn parse_assembly(text: &str, file: &str, fallback_name: &str) -> Result<UrdfAssembly, ModelError> {
+    let doc = source::parse_document(text, file)?;
+    let ix = source::index(&doc, file)?;
+    let ext = assembly_ext::read(&doc, &ix)?;
+    let robot = urdf_rs::read_from_string(text)
+        .map_err(|e| ix.err(None, "", format!("not a valid URDF (urdf-rs): {e}")))?;
+    let tree = assembly_tree::tree(&robot, &ix)?;
+    let model = assembly_build::payload_assembly(&robot, &ix, &ext, &tree, fallback_name)?;
+    let name = |j: usize| robot.joints[j].name.clone();
+    Ok(UrdfAssembly {
+        model,
+        cable_joints: tree
+            .branches
+            .iter()
+            .map(|b| {
+                b.steps[..b.steps.len() - 1]
+                    .iter()
+                    .rev()
+                    .map(|&(j, _)| name(j))
+                    .collect()
+            })
+            .collect(),
+        vehicle_joints: tree
+            .branches
+            .iter()
+            .filter_map(|b| b.steps.last().map(|&(j, _)| name(j)))
+            .collect(),
+    })
+}
+
+fn read_text(path: &Path, file: &str) -> Result<String, ModelError> {
+    std::fs::read_to_string(path).map_err(|e| ModelError::Unreadable {
+        file: file.to_string(),
+        message: e.to_string(),
+    })
+}
+
+fn stem(path: &Path, default: &str) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| default.into())
+}
+
 /// Loads a vehicle from a URDF file.
 pub fn load_urdf(path: &Path) -> Result<VehicleModel, ModelError> {
     read_urdf(path).map(|v| v.model)
@@ -52,15 +167,8 @@ pub fn load_urdf(path: &Path) -> Result<VehicleModel, ModelError> {
 /// Loads a vehicle from a URDF file, with its joint names.
 pub fn read_urdf(path: &Path) -> Result<UrdfVehicle, ModelError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ModelError::Unreadable {
-        file: file.clone(),
-        message: e.to_string(),
-    })?;
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "vehicle".into());
-    parse(&text, &file, &stem)
+    let text = read_text(path, &file)?;
+    parse(&text, &file, &stem(path, "vehicle"))
 }
 
 /// Parses URDF text; `file` names it in errors (and is the model name when `<robot>` has

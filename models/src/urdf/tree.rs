@@ -1,5 +1,6 @@
 //! The joint tree of a slung vehicle: one root link (the quadrotor) and a single chain of
-//! joints below it. Anything else (a joint to a missing link, a cycle, a second root, a
+//! joints below it (an assembly's tree, rooted at the payload, is read by `assembly_tree`
+//! on the same [`Structure`]). Anything else (a joint to a missing link, a cycle, a second root, a
 //! branch) is an error that names the joint or link and its line.
 
 use std::collections::HashMap;
@@ -15,8 +16,80 @@ pub(crate) struct Chain {
     pub steps: Vec<(usize, usize)>,
 }
 
+/// The parent/child structure of a joint tree with one root, checked (no joint to a
+/// missing link, no cycle, no second root).
+#[derive(Debug)]
+pub(crate) struct Structure {
+    /// The root link.
+    pub root: usize,
+    /// The joints below each link, in document order.
+    pub child_joints: Vec<Vec<usize>>,
+    /// (parent link, child link) of each joint.
+    pub ends: Vec<(usize, usize)>,
+}
+
 /// Orders the links of `robot` into the vehicle chain.
 pub(crate) fn chain(robot: &urdf_rs::Robot, ix: &Index) -> Result<Chain, ModelError> {
+    let Structure {
+        root,
+        child_joints,
+        ends,
+    } = structure(robot, ix, "quadrotor")?;
+    let mut steps = Vec::new();
+    let mut at = root;
+    loop {
+        match child_joints[at].as_slice() {
+            [] => break,
+            [j] => {
+                steps.push((*j, ends[*j].1));
+                at = ends[*j].1;
+            }
+            many => {
+                return Err(branch_error(
+                    robot,
+                    ix,
+                    at,
+                    many,
+                    "a slung vehicle is one chain of cable links below the quadrotor, so each \
+                     link has at most one joint below it",
+                ))
+            }
+        }
+    }
+    Ok(Chain { root, steps })
+}
+
+/// The error for link `at` with several child joints where one chain is expected.
+pub(crate) fn branch_error(
+    robot: &urdf_rs::Robot,
+    ix: &Index,
+    at: usize,
+    joints: &[usize],
+    why: &str,
+) -> ModelError {
+    let name = &robot.links[at].name;
+    ix.err(
+        ix.link_line(name),
+        link_el(name),
+        format!(
+            "has {} child joints ({}): {why}",
+            joints.len(),
+            joints
+                .iter()
+                .map(|&j| format!("\"{}\"", robot.joints[j].name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    )
+}
+
+/// Checks the joint tree of `robot` and finds its root; `root_role` names what the root
+/// must be ("quadrotor", "payload") in the message about a second root.
+pub(crate) fn structure(
+    robot: &urdf_rs::Robot,
+    ix: &Index,
+    root_role: &str,
+) -> Result<Structure, ModelError> {
     let by_name: HashMap<&str, usize> = robot
         .links
         .iter()
@@ -127,8 +200,8 @@ pub(crate) fn chain(robot: &urdf_rs::Robot, ix: &Index) -> Result<Chain, ModelEr
             ix.link_line(second),
             link_el(second),
             format!(
-                "several root links ({}): every link but the quadrotor must be the child of a \
-                 joint, so that the vehicle is one tree",
+                "several root links ({}): every link but the {root_role} must be the child of \
+                 a joint, so that the model is one tree",
                 roots
                     .iter()
                     .map(|&r| format!("\"{}\"", robot.links[r].name))
@@ -141,32 +214,9 @@ pub(crate) fn chain(robot: &urdf_rs::Robot, ix: &Index) -> Result<Chain, ModelEr
     let Some(&root) = roots.first() else {
         return Err(ix.err(None, "", "the file has no root link"));
     };
-    let mut steps = Vec::new();
-    let mut at = root;
-    loop {
-        match child_joints[at].as_slice() {
-            [] => break,
-            [j] => {
-                steps.push((*j, ends[*j].1));
-                at = ends[*j].1;
-            }
-            many => {
-                let name = &robot.links[at].name;
-                return Err(ix.err(
-                    ix.link_line(name),
-                    link_el(name),
-                    format!(
-                        "has {} child joints ({}): a slung vehicle is one chain of cable links \
-                         below the quadrotor, so each link has at most one joint below it",
-                        many.len(),
-                        many.iter()
-                            .map(|&j| format!("\"{}\"", robot.joints[j].name))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                ));
-            }
-        }
-    }
-    Ok(Chain { root, steps })
+    Ok(Structure {
+        root,
+        child_joints,
+        ends,
+    })
 }
