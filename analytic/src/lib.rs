@@ -1,11 +1,13 @@
 //! The analytic plants: the thesis' coordinate-free Euler–Lagrange equations of a
 //! quadrotor on SE(3) (Ch. 2, EL1–EL4) and of a quadrotor with a cable of n links
 //! (Ch. 3, Prop. 3.1), integrated on SO(3) × ℝ³ × (S²)ⁿ by a Lie-group Runge–Kutta
-//! method of order 4 (RKMK4).
+//! method of order 4 (RKMK4); and, in [`assembly`], of n quadrotors on cables of nᵢ links
+//! carrying one rigid body (Ch. 4, Prop. 4.1) on SO(3) × ℝ³ × SO(3)ⁿ × (S²)^{Σnᵢ}.
 //!
-//! The derivation and every difference from the printed thesis are in
-//! `docs/derivation-ch3.md`.
+//! The derivations and every difference from the printed thesis are in
+//! `docs/derivation-ch3.md` and `docs/derivation-ch4.md`.
 
+pub mod assembly;
 mod chain_dense;
 mod chain_recursive;
 mod chain_tension;

@@ -1,0 +1,216 @@
+//! What every evaluation of the Ch. 4 vector field needs from the model, computed once,
+//! and the flat buffers the solves write into (no allocation per evaluation).
+
+use slung_geometry::{Mat3, Vec3};
+use slung_models::PayloadAssembly;
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, PlantError};
+
+/// The model with its constant data: link offsets into the flat link arrays, the inverse
+/// vehicle inertias, and whether every link is a point mass (thesis Ch. 4).
+#[derive(Clone, Debug)]
+pub(crate) struct Prepared {
+    pub model: PayloadAssembly,
+    /// Index of link (i, 1) in the flat arrays; `offsets[n]` = Σnᵢ.
+    pub offsets: Vec<usize>,
+    /// Jᵢ⁻¹, vehicle body frame.
+    pub vehicle_inertia_inv: Vec<Mat3>,
+    /// True when every `CableLink::inertia` is 0, the thesis model.
+    pub point_masses: bool,
+    /// Per link (flat): 1/m of the point above the link (the vehicle for j = 1), 1/kg.
+    pub inv_mass_above: Vec<f64>,
+    /// Per link (flat): l_ij, m.
+    pub length: Vec<f64>,
+    /// Per link (flat): 1/l_ij, 1/m.
+    pub inv_length: Vec<f64>,
+}
+
+impl Prepared {
+    /// Checks the model (`validate`, `analytic_limitation`) and prepares it.
+    pub fn new(model: PayloadAssembly) -> Result<Self, PlantError> {
+        model.validate()?;
+        if let Some(why) = model.analytic_limitation() {
+            return Err(PlantError::Unsupported(why));
+        }
+        let mut offsets = Vec::with_capacity(model.carriers.len() + 1);
+        let mut acc = 0;
+        for c in &model.carriers {
+            offsets.push(acc);
+            acc += c.cable.len();
+        }
+        offsets.push(acc);
+        let mut vehicle_inertia_inv = Vec::with_capacity(model.carriers.len());
+        for c in &model.carriers {
+            // validate() has checked that Jᵢ is symmetric positive definite.
+            let inv = c.quadrotor.inertia.try_inverse().ok_or_else(|| {
+                PlantError::Unsupported(format!("{}: inertia is singular", c.quadrotor.name))
+            })?;
+            vehicle_inertia_inv.push(inv);
+        }
+        let point_masses = model
+            .carriers
+            .iter()
+            .all(|c| c.cable.iter().all(|l| l.inertia == 0.0));
+        let mut inv_mass_above = Vec::with_capacity(acc);
+        let mut length = Vec::with_capacity(acc);
+        for c in &model.carriers {
+            let mut above = c.quadrotor.mass;
+            for l in &c.cable {
+                inv_mass_above.push(1.0 / above);
+                length.push(l.length);
+                above = l.mass;
+            }
+        }
+        let inv_length = length.iter().map(|l| 1.0 / l).collect();
+        Ok(Self {
+            model,
+            offsets,
+            vehicle_inertia_inv,
+            point_masses,
+            inv_mass_above,
+            length,
+            inv_length,
+        })
+    }
+
+    /// Σnᵢ.
+    pub fn link_count(&self) -> usize {
+        self.offsets[self.offsets.len() - 1]
+    }
+
+    /// Checks that `state` fits the model (numbers of vehicles and links) and is finite.
+    pub fn check_shape(&self, state: &AssemblyState) -> Result<(), PlantError> {
+        let bad = |s: String| Err(PlantError::Input(format!("state: {s}")));
+        if state.carriers.len() != self.model.carriers.len() {
+            return bad(format!(
+                "{} vehicle states for a model of {} vehicles",
+                state.carriers.len(),
+                self.model.carriers.len()
+            ));
+        }
+        for (c, m) in state.carriers.iter().zip(&self.model.carriers) {
+            if c.links.len() != m.cable.len() {
+                return bad(format!(
+                    "{}: {} link states for a cable of {} links",
+                    m.quadrotor.name,
+                    c.links.len(),
+                    m.cable.len()
+                ));
+            }
+        }
+        if !state.is_finite() {
+            return bad("a component is NaN or infinite".into());
+        }
+        Ok(())
+    }
+
+    /// Checks that there is one finite input per vehicle.
+    pub fn check_inputs(&self, t: f64, inputs: &[Input]) -> Result<(), PlantError> {
+        let n = self.model.carriers.len();
+        if inputs.len() != n {
+            return Err(PlantError::Input(format!(
+                "{} inputs for an assembly of {n} vehicles (one per vehicle, in model order)",
+                inputs.len()
+            )));
+        }
+        if let Some((i, u)) = inputs.iter().enumerate().find(|(_, u)| !u.is_finite()) {
+            return Err(PlantError::Input(format!(
+                "input of vehicle {} ({}) at t = {t} s is not finite: f = {}, M = {:?}",
+                i + 1,
+                self.model.carriers[i].quadrotor.name,
+                u.f,
+                u.moment
+            )));
+        }
+        Ok(())
+    }
+
+    /// Checks that each disturbance list is empty or has one finite entry per vehicle.
+    pub fn check_disturbance(&self, d: &AssemblyDisturbance) -> Result<(), PlantError> {
+        let n = self.model.carriers.len();
+        for (what, list) in [
+            ("vehicle_force", &d.vehicle_force),
+            ("vehicle_moment", &d.vehicle_moment),
+        ] {
+            if !list.is_empty() && list.len() != n {
+                return Err(PlantError::Input(format!(
+                    "disturbance {what} has {} entries for {n} vehicles (give none or one per vehicle)",
+                    list.len()
+                )));
+            }
+            if list.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
+                return Err(PlantError::Input(format!(
+                    "disturbance {what} has a non-finite entry"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The accelerations of one evaluation, links flat in model order.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Flat {
+    /// ẍ₀, inertial.
+    pub payload_acceleration: Vec3,
+    /// Ω̇₀, payload body frame.
+    pub payload_angular_acceleration: Vec3,
+    /// Ω̇ᵢ, vehicle body frame.
+    pub vehicle_angular_acceleration: Vec<Vec3>,
+    /// ω̇_ij, inertial.
+    pub link_omega_dot: Vec<Vec3>,
+}
+
+impl Flat {
+    pub fn sized(p: &Prepared) -> Self {
+        Self {
+            vehicle_angular_acceleration: vec![Vec3::zeros(); p.model.carriers.len()],
+            link_omega_dot: vec![Vec3::zeros(); p.link_count()],
+            ..Default::default()
+        }
+    }
+}
+
+/// The applied (non-gravitational) force on each vehicle's point mass, inertial:
+/// Fᵢ = −fᵢRᵢe₃ + Δ_xi (thesis §4.1 thrust, plus the Ch. 3 disturbance per vehicle).
+pub(crate) fn vehicle_forces(
+    state: &AssemblyState,
+    inputs: &[Input],
+    d: &AssemblyDisturbance,
+    out: &mut [Vec3],
+) {
+    for (i, (c, u)) in state.carriers.iter().zip(inputs).enumerate() {
+        out[i] = -c.r.column(2) * u.f + d.force(i);
+    }
+}
+
+/// The attitude equation of every vehicle, Jᵢ Ω̇ᵢ + Ωᵢ × JᵢΩᵢ = Mᵢ + Δ_Ri (EOMM4 with
+/// the dot that the print lacks). The cable joins the centre of mass, so no cable force
+/// has a moment on the vehicle and this decouples exactly.
+pub(crate) fn vehicle_attitudes(
+    p: &Prepared,
+    state: &AssemblyState,
+    inputs: &[Input],
+    d: &AssemblyDisturbance,
+    out: &mut [Vec3],
+) {
+    for (i, c) in state.carriers.iter().enumerate() {
+        let j = &p.model.carriers[i].quadrotor.inertia;
+        let m = inputs[i].moment + d.moment(i);
+        out[i] = p.vehicle_inertia_inv[i] * (m - c.omega.cross(&(j * c.omega)));
+    }
+}
+
+/// An orthonormal basis (s₁, s₂ = q × s₁) of the plane perpendicular to the unit `q`.
+pub(crate) fn tangent_basis(q: &Vec3) -> (Vec3, Vec3) {
+    // Cross with the axis least aligned with q: well conditioned for every q.
+    let a = q.abs();
+    let axis = if a.x <= a.y && a.x <= a.z {
+        Vec3::x()
+    } else if a.y <= a.z {
+        Vec3::y()
+    } else {
+        Vec3::z()
+    };
+    let s1 = q.cross(&axis).normalize();
+    (s1, q.cross(&s1))
+}

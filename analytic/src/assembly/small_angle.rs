@@ -1,0 +1,111 @@
+//! The so(3) and S² maps of the integrator, evaluated by their Taylor series when the
+//! argument is small — as it always is in an RK stage (θ = c h ‖ω‖, ~1e-2 at 1 ms) —
+//! and by `slung_geometry` otherwise. Why: sin, cos and tan of libm were a fifth of the
+//! cost of an assembly step (perf, 4 × 5 box); the series are a few FMAs.
+//!
+//! Below θ² = 1e-2 the series are truncated after the θ¹⁰ term, so the first omitted term
+//! is below θ¹²/4.8e8 ≈ 2e-21 for cos, and θ¹⁰·5.3e-10 ≈ 5e-20 for the dexp⁻¹
+//! coefficient: far below one ulp of the coefficients. The unit tests compare with the
+//! closed forms of `slung_geometry`.
+
+use slung_geometry::{dexp_inv, exp_s2, exp_so3, hat, Mat3, Vec3};
+
+/// θ² below which the series are used.
+const SERIES_LIMIT: f64 = 1e-2;
+
+/// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 < SERIES_LIMIT, Horner form (the
+/// coefficients are folded at compile time, so no division is left).
+#[inline]
+fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
+    let a = 1.0
+        + t2 * (-1.0 / 2.0
+            + t2 * (1.0 / 24.0
+                + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 + t2 * (-1.0 / 3628800.0)))));
+    let b = 1.0
+        + t2 * (-1.0 / 6.0
+            + t2 * (1.0 / 120.0
+                + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0 + t2 * (-1.0 / 39916800.0)))));
+    let c = 1.0 / 2.0
+        + t2 * (-1.0 / 24.0
+            + t2 * (1.0 / 720.0
+                + t2 * (-1.0 / 40320.0 + t2 * (1.0 / 3628800.0 + t2 * (-1.0 / 479001600.0)))));
+    (a, b, c)
+}
+
+/// exp(û) q (see `slung_geometry::exp_s2`).
+#[inline]
+pub(crate) fn exp_s2_small(u: &Vec3, q: &Vec3) -> Vec3 {
+    let t2 = u.norm_squared();
+    if t2 >= SERIES_LIMIT {
+        return exp_s2(u, q);
+    }
+    let (a, b, c) = rodrigues_coefficients(t2);
+    q * a + u.cross(q) * b + u * (u.dot(q) * c)
+}
+
+/// exp(x̂) (see `slung_geometry::exp_so3`).
+#[inline]
+pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
+    let t2 = x.norm_squared();
+    if t2 >= SERIES_LIMIT {
+        return exp_so3(x);
+    }
+    let (_, b, c) = rodrigues_coefficients(t2);
+    let h = hat(x);
+    Mat3::identity() + h * b + h * h * c
+}
+
+/// dexp⁻¹_u(w) (see `slung_geometry::dexp_inv`).
+#[inline]
+pub(crate) fn dexp_inv_small(u: &Vec3, w: &Vec3) -> Vec3 {
+    let t2 = u.norm_squared();
+    if t2 >= SERIES_LIMIT {
+        return dexp_inv(u, w);
+    }
+    // (1 − (θ/2)cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + θ⁸/47900160 + …
+    let c = 1.0 / 12.0
+        + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
+    let uw = u.cross(w);
+    w - uw * 0.5 + u.cross(&uw) * c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vectors() -> impl Iterator<Item = (Vec3, Vec3)> {
+        (0..400).map(|k| {
+            let s = |j: usize| ((k * 7 + j) as f64 * 1.618).sin();
+            // Magnitudes from 1e-6 up to just past the series limit.
+            let mag = 10f64.powf(-6.0 + 5.2 * (k as f64 / 399.0));
+            let u = Vec3::new(s(0), s(1), s(2)).normalize() * mag;
+            (u, Vec3::new(s(3), s(4), s(5)))
+        })
+    }
+
+    #[test]
+    fn series_equal_the_closed_forms() {
+        for (u, w) in vectors() {
+            let q = w.normalize();
+            assert!(
+                (exp_s2_small(&u, &q) - exp_s2(&u, &q)).norm() < 4e-16,
+                "{u:?}"
+            );
+            assert!((exp_so3_small(&u) - exp_so3(&u)).norm() < 6e-16, "{u:?}");
+            assert!(
+                (dexp_inv_small(&u, &w) - dexp_inv(&u, &w)).norm() < 4e-16 * (1.0 + w.norm()),
+                "{u:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn series_keep_unit_vectors_and_rotations() {
+        for (u, w) in vectors() {
+            let q = w.normalize();
+            assert!((exp_s2_small(&u, &q).norm() - 1.0).abs() < 4e-16);
+            let r = exp_so3_small(&u);
+            assert!((r.transpose() * r - Mat3::identity()).norm() < 8e-16);
+        }
+    }
+}

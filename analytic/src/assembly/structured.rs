@@ -1,0 +1,287 @@
+//! The O(Σnᵢ) solve of the Ch. 4 equations for the thesis' point-mass cables (every link
+//! inertia 0). docs/derivation-ch4.md §5.
+//!
+//! Cable i is a chain of point masses on massless rods: the vehicle (mass mᵢ, applied
+//! force Fᵢ = −fᵢRᵢe₃ + Δ_xi), the link masses m_i1 … m_i,nᵢ−1, and the last link's mass
+//! m_i,nᵢ, which sits at the attachment point aᵢ = x₀ + R₀ρᵢ (eq. `xij` with j = nᵢ) and so
+//! moves with the payload. Rod k (direction q_ik, from point k−1 to point k, point 0 the
+//! vehicle) carries a tension T_ik. Newton on each free point mass,
+//!
+//!   mᵢ ẍ_i0 = mᵢ g e₃ + Fᵢ + T_i1 q_i1,   m_ik ẍ_ik = m_ik g e₃ − T_ik q_ik + T_i,k+1 q_i,k+1,
+//!
+//! and the second derivative of every rod constraint, q_ik·(ẍ_ik − ẍ_i,k−1) = −l_ik‖q̇_ik‖²
+//! with ẍ_i,nᵢ = äᵢ, give a symmetric tridiagonal system A Tᵢ = rᵢ − e_{nᵢ}(q_i,nᵢ·äᵢ). It is
+//! irreducibly diagonally dominant (|q·q| ≤ 1, first row strict), so the Thomas algorithm
+//! is stable without pivoting, and Tᵢ = uᵢ − wᵢ (q_i,nᵢ·äᵢ) with uᵢ = A⁻¹rᵢ, wᵢ = A⁻¹e_{nᵢ}.
+//! The last rod therefore pulls the payload at aᵢ with
+//!
+//!   −T_i,nᵢ q_i,nᵢ = −u_i,nᵢ q_i,nᵢ − κᵢ q_i,nᵢ q_i,nᵢᵀ äᵢ,   κᵢ = −w_i,nᵢ > 0,
+//!
+//! a rank-one effective mass: the cable transmits tension only. With
+//! äᵢ = ẍ₀ − R₀ρ̂ᵢΩ̇₀ + R₀Ω̂₀²ρᵢ the payload's Newton–Euler equations (payload plus the point
+//! masses m_i,nᵢ fixed on it) are a symmetric positive definite 6×6 system in (R₀ᵀẍ₀, Ω̇₀),
+//! the Schur complement of all tensions. Back-substitution gives every tension, every
+//! point acceleration, and ω̇_ik = q_ik × (ẍ_ik − ẍ_i,k−1)/l_ik (from l q̈ = Δẍ and
+//! q × q̈ = ω̇ for q·ω = 0).
+
+use nalgebra::{Matrix3, Matrix6, Vector6};
+use slung_geometry::{hat, Vec3};
+use slung_models::GRAVITY;
+use slung_plant::AssemblyState;
+
+use super::prepared::{Flat, Prepared};
+
+/// Scratch of the structured solve, flat over all links (allocated once).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Structured {
+    /// Thomas-eliminated diagonal of each cable's tension matrix.
+    diag: Vec<f64>,
+    /// Super-diagonal (= sub-diagonal: the matrix is symmetric).
+    sup: Vec<f64>,
+    /// uᵢ = A⁻¹rᵢ, N.
+    u: Vec<f64>,
+    /// wᵢ = A⁻¹e_{nᵢ}, kg.
+    w: Vec<f64>,
+    /// The payload with the last link masses m_i,nᵢ fixed at ρᵢ, as one rigid body about
+    /// x₀ (body frame, constant): mass m₀ + Σm_i,nᵢ, first moment c = Σ m_i,nᵢ ρᵢ, inertia
+    /// J₀ − Σ m_i,nᵢ ρ̂ᵢ².
+    rigid_mass: f64,
+    rigid_moment: Vec3,
+    rigid_inertia: Matrix3<f64>,
+}
+
+impl Structured {
+    pub fn new(p: &Prepared) -> Self {
+        let n = p.link_count();
+        Self {
+            diag: vec![0.0; n],
+            sup: vec![0.0; n],
+            u: vec![0.0; n],
+            w: vec![0.0; n],
+            rigid_mass: p.model.payload.mass + p.model.carriers.iter().map(last_mass).sum::<f64>(),
+            rigid_moment: p
+                .model
+                .carriers
+                .iter()
+                .map(|c| c.attachment * last_mass(c))
+                .sum(),
+            rigid_inertia: p.model.payload.inertia
+                - p.model
+                    .carriers
+                    .iter()
+                    .map(|c| hat(&c.attachment) * hat(&c.attachment) * last_mass(c))
+                    .sum::<Matrix3<f64>>(),
+        }
+    }
+
+    /// ẍ₀, Ω̇₀ and every ω̇_ij into `out` for the vehicle forces `force`. False when the
+    /// payload system is not positive definite (a non-physical state).
+    pub fn solve(
+        &mut self,
+        p: &Prepared,
+        state: &AssemblyState,
+        force: &[Vec3],
+        out: &mut Flat,
+    ) -> bool {
+        let ge3 = Vec3::new(0.0, 0.0, GRAVITY);
+        let pay = &state.payload;
+        let r0 = pay.r;
+        let w0 = pay.omega;
+        let g_body = r0.transpose() * ge3;
+
+        // The payload system in its body frame, unknowns a = R₀ᵀẍ₀ and Ω̇₀. The payload
+        // with the point masses m_i,nᵢ at ρᵢ is one rigid body about x₀ (mass m̄, first
+        // moment c, inertia J̄ — constant in the body frame):
+        //   [m̄I  −ĉ; ĉ  J̄] [a; Ω̇₀] = [m̄g_b − Ω₀×(Ω₀×c); c×g_b − Ω₀×J̄Ω₀] + cable terms.
+        // (J̄ already holds the point masses' −Σmρ̂², and Σ m ρ̂Ω̂²ρ = −Ω̂(Σ −mρ̂²)Ω.)
+        let c = self.rigid_moment;
+        let c_hat = hat(&c);
+        let mut lhs = Matrix6::<f64>::zeros();
+        lhs.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * self.rigid_mass));
+        lhs.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-c_hat));
+        lhs.fixed_view_mut::<3, 3>(3, 0).copy_from(&c_hat);
+        lhs.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&self.rigid_inertia);
+        let mut lin = g_body * self.rigid_mass - w0.cross(&w0.cross(&c));
+        let mut ang = c.cross(&g_body) - w0.cross(&(self.rigid_inertia * w0));
+        let mut rhs = Vector6::<f64>::zeros();
+
+        for (i, carrier) in p.model.carriers.iter().enumerate() {
+            let off = p.offsets[i];
+            let n = carrier.cable.len();
+            let links = &state.carriers[i].links;
+            let inv_above = &p.inv_mass_above[off..off + n];
+            let length = &p.length[off..off + n];
+            let diag = &mut self.diag[off..off + n];
+            let sup = &mut self.sup[off..off + n];
+            let u = &mut self.u[off..off + n];
+            let w = &mut self.w[off..off + n];
+            // Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the
+            // attachment, whose acceleration is not an unknown of this system). The
+            // 1/m of the point below row k is the 1/m above row k+1.
+            for k in 0..n {
+                let q = links[k].q;
+                let w2 = links[k].omega.cross(&q).norm_squared();
+                let mut r = -length[k] * w2;
+                if k + 1 < n {
+                    let inv_below = inv_above[k + 1];
+                    diag[k] = -(inv_above[k] + inv_below);
+                    sup[k] = q.dot(&links[k + 1].q) * inv_below;
+                } else {
+                    diag[k] = -inv_above[k];
+                    sup[k] = 0.0;
+                    // Gravity on the attachment side does not cancel: äᵢ is kinematic.
+                    r += q.z * GRAVITY;
+                }
+                if k == 0 {
+                    r += q.dot(&force[i]) * inv_above[0];
+                }
+                u[k] = r;
+                w[k] = 0.0;
+            }
+            w[n - 1] = 1.0;
+            // Thomas forward elimination (sub-diagonal = sup of the row above); the unit
+            // right-hand side e_n is untouched by it.
+            for k in 1..n {
+                let f = sup[k - 1] / diag[k - 1];
+                diag[k] -= f * sup[k - 1];
+                u[k] -= f * u[k - 1];
+            }
+            u[n - 1] /= diag[n - 1];
+            w[n - 1] /= diag[n - 1];
+            for k in (0..n - 1).rev() {
+                u[k] = (u[k] - sup[k] * u[k + 1]) / diag[k];
+                w[k] = -sup[k] * w[k + 1] / diag[k];
+            }
+            // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
+            // effective mass κᵢ along the last link (κᵢ = −w_n > 0) plus a force. In the
+            // body frame, with äᵢ = a − ρ̂ᵢΩ̇₀ + Ω₀×(Ω₀×ρᵢ), its wrench about x₀ is
+            // −κᵢ zᵢ zᵢᵀ[a; Ω̇₀] + σᵢ zᵢ, zᵢ = [q; ρᵢ × q] (the Plücker coordinates of the
+            // link's line), σᵢ = −u_n − κᵢ q·(Ω₀×(Ω₀×ρᵢ)): a rank-one update.
+            let q_body = r0.transpose() * links[n - 1].q;
+            let rho = carrier.attachment;
+            let moment_arm = rho.cross(&q_body);
+            let kappa = -w[n - 1];
+            let sigma = -u[n - 1] - kappa * q_body.dot(&w0.cross(&w0.cross(&rho)));
+            let z = Vector6::new(
+                q_body.x,
+                q_body.y,
+                q_body.z,
+                moment_arm.x,
+                moment_arm.y,
+                moment_arm.z,
+            );
+            lhs.ger(kappa, &z, &z, 1.0);
+            lin += q_body * sigma;
+            ang += moment_arm * sigma;
+        }
+        rhs.fixed_rows_mut::<3>(0).copy_from(&lin);
+        rhs.fixed_rows_mut::<3>(3).copy_from(&ang);
+        let Some(sol) = solve_spd6(&lhs, &rhs) else {
+            return false;
+        };
+        let a_body = Vec3::new(sol[0], sol[1], sol[2]);
+        let w0_dot = Vec3::new(sol[3], sol[4], sol[5]);
+        out.payload_acceleration = r0 * a_body;
+        out.payload_angular_acceleration = w0_dot;
+
+        // Back-substitution: tensions, point accelerations, link angular accelerations.
+        for (i, carrier) in p.model.carriers.iter().enumerate() {
+            let off = p.offsets[i];
+            let n = carrier.cable.len();
+            let links = &state.carriers[i].links;
+            let rho = carrier.attachment;
+            let att = r0 * (a_body - rho.cross(&w0_dot) + w0.cross(&w0.cross(&rho)));
+            let s = links[n - 1].q.dot(&att);
+            let inv_above = &p.inv_mass_above[off..off + n];
+            let inv_length = &p.inv_length[off..off + n];
+            let tension = |k: usize| self.u[off + k] - self.w[off + k] * s;
+            let mut t_k = tension(0);
+            let mut above = ge3 + (force[i] + links[0].q * t_k) * inv_above[0];
+            for k in 0..n {
+                let q = links[k].q;
+                let below = if k + 1 < n {
+                    let t_next = tension(k + 1);
+                    let acc = ge3 + (links[k + 1].q * t_next - q * t_k) * inv_above[k + 1];
+                    t_k = t_next;
+                    acc
+                } else {
+                    att
+                };
+                out.link_omega_dot[off + k] = q.cross(&(below - above)) * inv_length[k];
+                above = below;
+            }
+        }
+        out.payload_acceleration.iter().all(|v| v.is_finite())
+            && w0_dot.iter().all(|v| v.is_finite())
+    }
+}
+
+/// Solves A x = b for a symmetric positive definite 6×6 A by an unrolled Cholesky
+/// factorisation (reads the lower triangle). None when A is not positive definite.
+/// Why not nalgebra's: its generic Cholesky and triangular solves were ~8 % of an
+/// assembly step; at this size the loop overhead dominates. Index loops, because they
+/// spell the factorisation formulas Lⱼⱼ² = Aⱼⱼ − Σₖ Lⱼₖ², Lᵢⱼ = (Aᵢⱼ − Σₖ LᵢₖLⱼₖ)/Lⱼⱼ.
+#[allow(clippy::needless_range_loop)]
+fn solve_spd6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
+    let mut l = [[0.0f64; 6]; 6];
+    let mut inv_diag = [0.0f64; 6];
+    for j in 0..6 {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[j][k] * l[j][k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let dj = d.sqrt();
+        l[j][j] = dj;
+        inv_diag[j] = 1.0 / dj;
+        for i in j + 1..6 {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            l[i][j] = s * inv_diag[j];
+        }
+    }
+    let mut y = [0.0f64; 6];
+    for i in 0..6 {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i][k] * y[k];
+        }
+        y[i] = s * inv_diag[i];
+    }
+    let mut x = Vector6::zeros();
+    for i in (0..6).rev() {
+        let mut s = y[i];
+        for k in i + 1..6 {
+            s -= l[k][i] * x[k];
+        }
+        x[i] = s * inv_diag[i];
+    }
+    Some(x)
+}
+
+/// m_i,nᵢ: the mass at the attachment point.
+fn last_mass(c: &slung_models::Carrier) -> f64 {
+    c.cable.last().map_or(0.0, |l| l.mass)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spd6_solve_matches_nalgebra() {
+        let m = Matrix6::from_fn(|i, j| ((i * 6 + j) as f64 * 0.37).sin());
+        let a = m * m.transpose() + Matrix6::identity() * 0.5;
+        let b = Vector6::from_fn(|i, _| (i as f64).cos());
+        let x = solve_spd6(&a, &b).unwrap();
+        let y = a.cholesky().unwrap().solve(&b);
+        assert!((x - y).norm() < 1e-13 * y.norm());
+        assert!(solve_spd6(&(-a), &b).is_none());
+    }
+}
