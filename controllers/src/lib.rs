@@ -10,6 +10,10 @@
 //!   [`translational_command`] and [`attitude_from_thrust`].
 //! * Thesis Ch. 3: [`FlexibleCableController`] on the linearisation
 //!   [`CableLinearization`] (Prop. 3.2) with [`CableGains`] (printed or LQR).
+//! * Thesis Ch. 4: [`PayloadAssemblyController`] (Prop. 4.3) for n vehicles carrying one
+//!   rigid body, on the linearisation [`AssemblyLinearization`] (Prop. 4.2, derived from
+//!   the Lagrangian) with [`AssemblyGains`] by LQR; run through [`IntegratedAssembly`],
+//!   which implements [`AssemblyController`].
 //! * [`RotorMixer`]: (f, M) ↔ rotor thrusts and per-rotor saturation.
 //! * [`gain_design`]: Lyapunov, Riccati/LQR, controllability; [`stability`]: the
 //!   conditions of Props. 2.2 and 2.3.
@@ -17,6 +21,10 @@
 //! The equations as implemented and every deviation from the printed thesis are in
 //! `docs/controllers.md`.
 
+pub mod assembly_controller;
+pub mod assembly_gains;
+pub mod assembly_law;
+pub mod assembly_linearization;
 pub mod attitude;
 pub mod attitude_command;
 pub mod cable;
@@ -34,6 +42,19 @@ pub mod position;
 pub mod reference;
 pub mod stability;
 
+pub use assembly_controller::{
+    AssemblyAttitudeGains, AssemblyControllerState, AssemblyPrediction, PayloadAssemblyController,
+    ResidualSample,
+};
+pub use assembly_gains::{
+    closed_loop_eigenvalues, controllability, coordinate_name, uncontrollable_modes,
+    AssemblyDesign, AssemblyGains, AssemblyIntegral, AssemblyLqrScales, UncontrollableMode,
+};
+pub use assembly_law::{
+    AssemblyControlLaw, AssemblyController, AssemblyDiagnostics, AssemblyLawOutput,
+    AssemblyStepRecord, IntegratedAssembly, VehicleDiagnostics,
+};
+pub use assembly_linearization::{AssemblyLinearization, EquilibriumThrust, PayloadFreeAxis};
 pub use attitude::{attitude_moment, AttitudeGains, AttitudeOutput, Feedforward};
 pub use attitude_command::{attitude_from_thrust, AttitudeCommand, CommandError, Jet};
 pub use cable::{CableAttitudeGains, CableState, FlexibleCableController, PositionIntegral};

@@ -1,0 +1,466 @@
+//! The Ch. 4 controller of Prop. 4.3 for n quadrotors on flexible cables carrying one
+//! rigid payload, as an [`AssemblyControlLaw`].
+//!
+//! With (𝐱, 𝐱̇) the coordinates of [`AssemblyLinearization::coordinates`] about x₀d:
+//!
+//! * Aᵢ = uᵢ* − K_x,i𝐱 − K_ẋ,i𝐱̇ − k_z sat_σ(eᵤ,ᵢ) (eq. `Ai`; the last term only with the
+//!   integral, [`AssemblyIntegral`]);
+//! * b₃ᵢ = −Aᵢ/‖Aᵢ‖, R_ic from b₁ᵢ by the projection of §4.3, fᵢ = −Aᵢ·Rᵢe₃ (eq. `fi`);
+//! * Mᵢ = −k_R e_Rᵢ − k_Ω e_Ωᵢ − k_I e_Iᵢ + (RᵢᵀR_icΩ_ic)^∧JᵢRᵢᵀR_icΩ_ic + JᵢRᵢᵀR_icΩ̇_ic
+//!   (eq. `Mi`, the Ch. 2 feed-forward as printed), ė_Iᵢ = e_Ωᵢ + c₂e_Rᵢ (Ch. 3's
+//!   eq. `integralterm`, per vehicle; k_I = 0 without the integral).
+//!
+//! **Ω_ic, Ω̇_ic.** R_ic depends on Aᵢ, so Ω_ic needs Ȧᵢ (𝐱̈) and Ω̇_ic needs Äᵢ (𝐱⃛). Both
+//! are predicted from the linearised model with the thrust actually commanded,
+//! 𝐱̈ = 𝐌⁻¹(𝐁δu + d̂ − 𝐆𝐱), δuᵢ = −fᵢRᵢe₃ − uᵢ*, and 𝐱⃛ = 𝐌⁻¹(𝐁δu̇ − 𝐆𝐱̇),
+//! δu̇ᵢ = −ḟᵢRᵢe₃ − fᵢRᵢΩ̂ᵢe₃, ḟᵢ = −Ȧᵢ·Rᵢe₃ − Aᵢ·RᵢΩ̂ᵢe₃. d̂ is the generalised force the
+//! linear model misses (external forces and every nonlinear term), estimated as the
+//! residual of the linear model's generalised momentum 𝐩 = 𝐌𝐱̇ over the last step:
+//! d̂_raw = (𝐩_k − 𝐩_{k−1})/Δt − (𝐁δū − 𝐆𝐱̄), δū with fᵢ,k−1 and the mean of Rᵢe₃ at both
+//! ends, 𝐱̄ the mean of 𝐱, then a first-order filter of time constant τ. This generalises
+//! Ch. 3's momentum estimate (whose exact nonlinear momentum has no counterpart in all D
+//! coordinates): at any equilibrium 𝐩 is constant, so d̂ = 𝐆𝐱 − 𝐁δu exactly and the
+//! prediction is 𝐱̈ = 0, Ȧ = 0, Ω_c = 0, whatever the disturbance and integral states — the
+//! bias Ch. 3 found in the plain linear prediction cannot arise. Away from equilibria d̂
+//! lags by about τ, and the attitude feedback absorbs the difference. d̂ is held constant
+//! for 𝐱⃛.
+
+use std::sync::Arc;
+
+use nalgebra::DVector;
+use slung_geometry::{ErrorWeight, Mat3, Vec3};
+use slung_models::PayloadAssembly;
+use slung_plant::{AssemblyState, Input};
+
+use crate::assembly_gains::{AssemblyDesign, AssemblyGains, AssemblyIntegral, AssemblyLqrScales};
+use crate::assembly_law::{
+    AssemblyControlLaw, AssemblyDiagnostics, AssemblyLawOutput, VehicleDiagnostics,
+};
+use crate::assembly_linearization::{AssemblyLinearization, PayloadFreeAxis};
+use crate::attitude::{attitude_moment, AttitudeGains, Feedforward};
+use crate::attitude_command::{attitude_from_thrust, Jet};
+use crate::geometric::heading_jet;
+use crate::reference::{FixedHeading, HeadingReference};
+use crate::{ControlError, Gain};
+
+/// The per-vehicle attitude loop (the same gains for every vehicle, as eq. `Mi` prints).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AssemblyAttitudeGains {
+    /// k_R, N m.
+    pub k_r: Gain,
+    /// k_Ω, N m s.
+    pub k_omega: Gain,
+    /// k_I, N m/(rad s); 0 switches the attitude integral off.
+    pub k_i: f64,
+    /// c₂ of ė_I = e_Ω + c₂e_R.
+    pub c2: f64,
+}
+
+impl Default for AssemblyAttitudeGains {
+    /// k_R = 2.0 N m, k_Ω = 0.25 N m s, k_I = 4.5, c₂ = 0.7 (no Ch. 4 gains are printed).
+    /// For the §4.5 vehicles, J = diag(0.557, 0.557, 1.05)·10⁻² kg m², that is a roll/pitch
+    /// loop of √(k_R/J) = 19 rad/s with damping ratio 1.2. The §3.5 gains (k_R = 0.65,
+    /// k_Ω = 0.11: 10.8 rad/s) carry the first box case, the rod, and the tilted box with
+    /// cables curled by 0.1 rad per link, but lose the tilted box at 0.2 rad per link
+    /// (diverged at 1.7 s; these gains: converged, docs §8.6). c₂ is §3.5's; k_I is
+    /// §3.5's 1.5 scaled with k_R, so that the attitude integral settles at §3.5's rate
+    /// ≈ c₂k_I/k_R = 1.6 s⁻¹ (with k_I = 1.5 it is 0.5 s⁻¹, and the rod run of the tests
+    /// was still 0.9 mm off at 20 s).
+    fn default() -> Self {
+        Self {
+            k_r: Gain::scalar(2.0),
+            k_omega: Gain::scalar(0.25),
+            k_i: 4.5,
+            c2: 0.7,
+        }
+    }
+}
+
+/// How 𝐱̈ is predicted for Ȧᵢ, Ω_ic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AssemblyPrediction {
+    /// 𝐱̈ = 𝐌⁻¹(𝐁δu + d̂ − 𝐆𝐱) with the generalised-momentum residual d̂ (module docs),
+    /// filtered with time constant τ ≥ 0 s (0: no filter). Default, τ = 0.02 s.
+    MomentumResidual {
+        /// τ, s.
+        tau: f64,
+    },
+    /// d̂ = 0: the bare linear model (biased at rest under a disturbance; kept for
+    /// comparison).
+    LinearModel,
+}
+
+impl Default for AssemblyPrediction {
+    fn default() -> Self {
+        AssemblyPrediction::MomentumResidual { tau: 0.02 }
+    }
+}
+
+/// The previous step as the residual estimator needs it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResidualSample {
+    /// t, s.
+    pub t: f64,
+    /// 𝐩 = 𝐌𝐱̇.
+    pub p: DVector<f64>,
+    /// 𝐱.
+    pub x: DVector<f64>,
+    /// fᵢ commanded at t (held until the next step), N.
+    pub f: Vec<f64>,
+    /// Rᵢe₃ at t.
+    pub b3: Vec<Vec3>,
+    /// d̂ at t.
+    pub d_hat: DVector<f64>,
+}
+
+/// Own state: eᵤ ∈ ℝ³ⁿ, e_Iᵢ, and the last residual sample (a discrete update, copied
+/// through the rate).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AssemblyControllerState {
+    /// eᵤ = ∫Lz₁ dt, N s.
+    pub e_u: DVector<f64>,
+    /// e_Iᵢ = ∫e_Ωᵢ + c₂e_Rᵢ dt.
+    pub e_i: Vec<Vec3>,
+    /// The sample of the previous step.
+    pub sample: Option<ResidualSample>,
+}
+
+/// The Ch. 4 controller (parameters only).
+#[derive(Clone, Debug)]
+pub struct PayloadAssemblyController {
+    /// Name for reports.
+    pub name: String,
+    /// 𝐌, 𝐆, 𝐁, uᵢ*.
+    pub lin: AssemblyLinearization,
+    /// Jᵢ, kg m².
+    pub inertia: Vec<Mat3>,
+    /// x₀d, m.
+    pub x0_d: Vec3,
+    /// b₁ᵢ(t) per vehicle.
+    pub headings: Vec<Arc<dyn HeadingReference>>,
+    /// K_x, K_ẋ.
+    pub gains: AssemblyGains,
+    /// The saturated position integral; `None` switches it off.
+    pub integral: Option<AssemblyIntegral>,
+    /// k_R, k_Ω, k_I, c₂.
+    pub attitude: AssemblyAttitudeGains,
+    /// How 𝐱̈ is predicted.
+    pub prediction: AssemblyPrediction,
+}
+
+fn to3(v: &DVector<f64>, i: usize) -> Vec3 {
+    Vec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2])
+}
+
+impl PayloadAssemblyController {
+    /// A controller from its parts; checks that they fit together.
+    pub fn new(
+        model: &PayloadAssembly,
+        lin: AssemblyLinearization,
+        x0_d: Vec3,
+        gains: AssemblyGains,
+        integral: Option<AssemblyIntegral>,
+        attitude: AssemblyAttitudeGains,
+    ) -> Result<Self, String> {
+        let d = lin.dim();
+        let m = 3 * lin.vehicles();
+        if model.vehicle_count() != lin.vehicles() {
+            return Err("the linearisation is of another model".into());
+        }
+        if gains.kx.shape() != (m, d) || gains.kxdot.shape() != (m, d) {
+            return Err(format!(
+                "gains are {:?}, {:?}; this model needs {m}×{d}",
+                gains.kx.shape(),
+                gains.kxdot.shape()
+            ));
+        }
+        if let Some(i) = &integral {
+            if i.l.shape() != (m, 2 * d) || i.sigma.is_nan() || i.sigma <= 0.0 {
+                return Err("the integral term does not fit this model".into());
+            }
+        }
+        let heading: Arc<dyn HeadingReference> = Arc::new(FixedHeading(Vec3::x()));
+        Ok(Self {
+            name: if integral.is_some() {
+                "assembly-integral".into()
+            } else {
+                "assembly".into()
+            },
+            inertia: model.carriers.iter().map(|c| c.quadrotor.inertia).collect(),
+            headings: vec![heading; lin.vehicles()],
+            lin,
+            x0_d,
+            gains,
+            integral,
+            attitude,
+            prediction: AssemblyPrediction::default(),
+        })
+    }
+
+    /// The controller for any assembly: the linearisation about x₀d with the
+    /// minimum-norm equilibrium (dropping the payload rotation about `free_axis`, for a
+    /// rod), LQR gains with `scales`, and, when `integral`, the position integral
+    /// ([`AssemblyIntegral::from_lqr`], k_z by [`AssemblyIntegral::best_gain`], σ = 1 N s)
+    /// with the attitude integral of `attitude`; without it k_I is set to 0.
+    pub fn design(
+        model: &PayloadAssembly,
+        free_axis: PayloadFreeAxis,
+        x0_d: Vec3,
+        scales: &AssemblyLqrScales,
+        mut attitude: AssemblyAttitudeGains,
+        integral: bool,
+    ) -> Result<Self, String> {
+        let lin = AssemblyLinearization::with_equilibrium(
+            model,
+            crate::assembly_linearization::EquilibriumThrust::minimum_norm(model)?,
+            free_axis,
+        )?;
+        let design: AssemblyDesign = AssemblyGains::lqr(&lin, scales).map_err(|e| e.to_string())?;
+        let int = if integral {
+            let mut i =
+                AssemblyIntegral::from_lqr(&lin, &design, 1.0, 1.0).map_err(|e| e.to_string())?;
+            i.k_z = i.best_gain(&lin, &design.gains);
+            Some(i)
+        } else {
+            attitude.k_i = 0.0;
+            None
+        };
+        Self::new(model, lin, x0_d, design.gains, int, attitude)
+    }
+
+    /// The generalised momentum 𝐩 = 𝐌𝐱̇ of the linear model at a measured state.
+    pub fn momentum(&self, xdot: &DVector<f64>) -> DVector<f64> {
+        &self.lin.m * xdot
+    }
+
+    fn fail(&self, t: f64, problem: String) -> ControlError {
+        ControlError::Failed {
+            name: self.name.clone(),
+            t,
+            problem,
+        }
+    }
+}
+
+fn sat(v: f64, s: f64) -> f64 {
+    v.clamp(-s, s)
+}
+
+impl AssemblyControlLaw for PayloadAssemblyController {
+    type Own = AssemblyControllerState;
+    type Rate = AssemblyControllerState;
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn initial_state(&self) -> AssemblyControllerState {
+        AssemblyControllerState {
+            e_u: DVector::zeros(3 * self.lin.vehicles()),
+            e_i: vec![Vec3::zeros(); self.lin.vehicles()],
+            sample: None,
+        }
+    }
+
+    fn evaluate(
+        &self,
+        own: &AssemblyControllerState,
+        measured: &AssemblyState,
+    ) -> Result<AssemblyLawOutput<AssemblyControllerState>, ControlError> {
+        let t = measured.t;
+        let n = self.lin.vehicles();
+        let d = self.lin.dim();
+        let (x, xd) = self
+            .lin
+            .coordinates(measured, &self.x0_d)
+            .map_err(|e| self.fail(t, e))?;
+        let mut z = DVector::<f64>::zeros(2 * d);
+        z.rows_mut(0, d).copy_from(&x);
+        z.rows_mut(d, d).copy_from(&xd);
+        let e3 = Vec3::z();
+        let u_star = &self.lin.equilibrium.force;
+
+        // Integral term, its rate and the saturation mask.
+        let m = 3 * n;
+        let (e_dot, sat_e, mask) = match &self.integral {
+            Some(i) => (
+                &i.l * &z,
+                own.e_u.map(|v| sat(v, i.sigma)) * i.k_z,
+                own.e_u.map(|v| if v.abs() < i.sigma { i.k_z } else { 0.0 }),
+            ),
+            None => (DVector::zeros(m), DVector::zeros(m), DVector::zeros(m)),
+        };
+
+        // Aᵢ and fᵢ.
+        let pd = &self.gains.kx * &x + &self.gains.kxdot * &xd;
+        let b3: Vec<Vec3> = measured
+            .carriers
+            .iter()
+            .map(|c| c.r.column(2).into())
+            .collect();
+        let b3_dot: Vec<Vec3> = measured
+            .carriers
+            .iter()
+            .map(|c| c.r * c.omega.cross(&e3))
+            .collect();
+        let a0: Vec<Vec3> = (0..n)
+            .map(|i| u_star[i] - to3(&pd, i) - to3(&sat_e, i))
+            .collect();
+        let f: Vec<f64> = (0..n).map(|i| -a0[i].dot(&b3[i])).collect();
+
+        // 𝐱̈ predicted with the residual estimate d̂.
+        let p = self.momentum(&xd);
+        let du: Vec<Vec3> = (0..n).map(|i| -b3[i] * f[i] - u_star[i]).collect();
+        let (d_hat, sample) = match self.prediction {
+            AssemblyPrediction::LinearModel => (DVector::zeros(d), None),
+            AssemblyPrediction::MomentumResidual { tau } => {
+                let d_hat = match &own.sample {
+                    Some(prev) if t > prev.t => {
+                        let h = t - prev.t;
+                        let du_bar: Vec<Vec3> = (0..n)
+                            .map(|i| -(prev.b3[i] + b3[i]) * (0.5 * prev.f[i]) - u_star[i])
+                            .collect();
+                        let x_bar = (&x + &prev.x) * 0.5;
+                        let raw = (&p - &prev.p) / h
+                            - (self.lin.generalized_force(&du_bar) - &self.lin.g * x_bar);
+                        let alpha = if tau > 0.0 { (h / tau).min(1.0) } else { 1.0 };
+                        &prev.d_hat + (raw - &prev.d_hat) * alpha
+                    }
+                    Some(prev) => prev.d_hat.clone(),
+                    None => DVector::zeros(d),
+                };
+                let s = ResidualSample {
+                    t,
+                    p: p.clone(),
+                    x: x.clone(),
+                    f: f.clone(),
+                    b3: b3.clone(),
+                    d_hat: d_hat.clone(),
+                };
+                (d_hat, Some(s))
+            }
+        };
+        let x_dd = &self.lin.m_inv * (self.lin.generalized_force(&du) + &d_hat - &self.lin.g * &x);
+        let mut z_dot = DVector::<f64>::zeros(2 * d);
+        z_dot.rows_mut(0, d).copy_from(&xd);
+        z_dot.rows_mut(d, d).copy_from(&x_dd);
+        let e_ddot = match &self.integral {
+            Some(i) => &i.l * &z_dot,
+            None => DVector::zeros(m),
+        };
+
+        // Ȧᵢ, then ḟᵢ, δu̇ᵢ, 𝐱⃛ and Äᵢ.
+        let pd1 = &self.gains.kx * &xd + &self.gains.kxdot * &x_dd;
+        let sat1 = e_dot.component_mul(&mask);
+        let a1: Vec<Vec3> = (0..n).map(|i| -to3(&pd1, i) - to3(&sat1, i)).collect();
+        let f_dot: Vec<f64> = (0..n)
+            .map(|i| -a1[i].dot(&b3[i]) - a0[i].dot(&b3_dot[i]))
+            .collect();
+        let du_dot: Vec<Vec3> = (0..n)
+            .map(|i| -b3[i] * f_dot[i] - b3_dot[i] * f[i])
+            .collect();
+        let x_ddd = &self.lin.m_inv * (self.lin.generalized_force(&du_dot) - &self.lin.g * &xd);
+        let pd2 = &self.gains.kx * &x_dd + &self.gains.kxdot * &x_ddd;
+        let sat2 = e_ddot.component_mul(&mask);
+
+        let gains = AttitudeGains {
+            k_r: self.attitude.k_r,
+            k_omega: self.attitude.k_omega,
+            weight: ErrorWeight::default(),
+        };
+        let mut inputs = Vec::with_capacity(n);
+        let mut vehicles = Vec::with_capacity(n);
+        let mut e_i_dot = Vec::with_capacity(n);
+        for i in 0..n {
+            let a2 = -to3(&pd2, i) - to3(&sat2, i);
+            let a = Jet::new(a0[i], a1[i], a2);
+            let h = self.headings[i].sample(t);
+            let cmd = attitude_from_thrust(&a, &heading_jet(&h))
+                .map_err(|e| self.fail(t, format!("vehicle {i}: {e}")))?;
+            let c = &measured.carriers[i];
+            let att = attitude_moment(
+                &gains,
+                Feedforward::Ch2,
+                &self.inertia[i],
+                &cmd,
+                &c.r,
+                &c.omega,
+                &(own.e_i[i] * self.attitude.k_i),
+            );
+            e_i_dot.push(if self.attitude.k_i != 0.0 {
+                att.error.e_omega + att.error.e_r * self.attitude.c2
+            } else {
+                Vec3::zeros()
+            });
+            inputs.push(Input {
+                f: f[i],
+                moment: att.moment,
+            });
+            vehicles.push(VehicleDiagnostics {
+                attitude: att.error,
+                r_c: cmd.r,
+                omega_c: cmd.omega,
+                omega_c_dot: cmd.omega_dot,
+                a: a0[i],
+                f: f[i],
+            });
+        }
+
+        let pl = &measured.payload;
+        let psi0 = match self.lin.free_axis {
+            PayloadFreeAxis::None => 0.5 * (Mat3::identity() - pl.r).trace(),
+            PayloadFreeAxis::Axis(a) => {
+                let a = a.normalize();
+                1.0 - a.dot(&(pl.r * a))
+            }
+        };
+        let (mut e_q, mut e_omega) = (0.0, 0.0);
+        for c in &measured.carriers {
+            for l in &c.links {
+                e_q += (l.q - e3).norm();
+                e_omega += l.omega.norm();
+            }
+        }
+        Ok(AssemblyLawOutput {
+            inputs,
+            rate: AssemblyControllerState {
+                e_u: e_dot,
+                e_i: e_i_dot,
+                sample,
+            },
+            diagnostics: AssemblyDiagnostics {
+                e_x0: pl.x - self.x0_d,
+                e_v0: pl.v,
+                psi0,
+                omega0: pl.omega,
+                e_q,
+                e_omega,
+                vehicles,
+            },
+        })
+    }
+
+    fn advance(
+        &self,
+        own: &AssemblyControllerState,
+        rate: &AssemblyControllerState,
+        dt: f64,
+    ) -> AssemblyControllerState {
+        let mut e_u = &own.e_u + &rate.e_u * dt;
+        if let Some(i) = &self.integral {
+            if i.anti_windup {
+                e_u.apply(|v| *v = sat(*v, i.sigma));
+            }
+        }
+        AssemblyControllerState {
+            e_u,
+            e_i: own
+                .e_i
+                .iter()
+                .zip(&rate.e_i)
+                .map(|(e, r)| e + r * dt)
+                .collect(),
+            sample: rate.sample.clone(),
+        }
+    }
+}
