@@ -12,10 +12,13 @@ mod sensitivity;
 mod study;
 
 pub use outcomes::{compare_outcomes, outcomes, OutcomeKind, OutcomeResult, SETTLING_BAND};
-pub use quantities::{compare, quantity_names, Kind, Sample};
+pub use quantities::{
+    assembly_sample, compare, components, quantities, quantity_names, vehicle_sample, BodyKind,
+    BodySample, Kind, Layout, Orientation, Quantity, Sample, Shape,
+};
 pub use report::write_report;
-pub use sensitivity::{reference_sensitivity, Sensitivity};
+pub use sensitivity::{sensitivity, tilt, vehicle_variants, Sensitivity, INERTIA_CHANGE, TILT};
 pub use study::{
-    horizon_tolerance, run_study, samples as study_samples, QuantityResult, Study, StudyOptions,
-    HORIZON_WINDOW,
+    horizon_tolerance, run_study, samples as study_samples, study, QuantityResult, Study,
+    StudyOptions, Subject, VehicleSubject, HORIZON_WINDOW,
 };

@@ -61,7 +61,8 @@ pub fn outcomes(samples: &[Sample], columns: &[String]) -> Vec<(String, OutcomeK
     out.push((
         "final Ψ".to_string(),
         OutcomeKind::Psi,
-        last.and_then(|s| value(s, col("Psi")?)),
+        // A vehicle's Ψ, or an assembly's payload Ψ₀.
+        last.and_then(|s| value(s, col("Psi").or_else(|| col("Psi0"))?)),
     ));
     out.push((
         "final e_q".to_string(),
@@ -71,7 +72,7 @@ pub fn outcomes(samples: &[Sample], columns: &[String]) -> Vec<(String, OutcomeK
     // Settling: the last time ‖e_x‖ is above SETTLING_BAND of its largest value.
     let errs: Vec<(f64, f64)> = samples
         .iter()
-        .filter_map(|s| ex_norm(s).map(|e| (s.state.t, e)))
+        .filter_map(|s| ex_norm(s).map(|e| (s.t, e)))
         .collect();
     let peak = errs.iter().map(|p| p.1).fold(0.0, f64::max);
     let settling = if errs.is_empty() || peak == 0.0 {
@@ -90,9 +91,12 @@ pub fn outcomes(samples: &[Sample], columns: &[String]) -> Vec<(String, OutcomeK
         settling,
     ));
     out.push((
-        "peak thrust f".to_string(),
+        "peak thrust f (any vehicle)".to_string(),
         OutcomeKind::Force,
-        samples.iter().map(|s| s.input.f).reduce(f64::max),
+        samples
+            .iter()
+            .flat_map(|s| s.inputs.iter().map(|u| u.f))
+            .reduce(f64::max),
     ));
     out
 }
@@ -182,7 +186,7 @@ pub fn compare_outcomes(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use slung_plant::{Input, RigidBodyState, State};
+    use slung_plant::Input;
 
     fn run(errors: &[f64], thrust: &[f64]) -> (Vec<Sample>, Vec<String>) {
         let cols: Vec<String> = ["t", "Psi", "ex1", "ex2", "ex3"]
@@ -194,15 +198,12 @@ mod tests {
             .zip(thrust)
             .enumerate()
             .map(|(k, (e, f))| Sample {
-                state: State {
-                    t: 0.1 * k as f64,
-                    body: RigidBodyState::at_rest(nalgebra::Vector3::zeros()),
-                    links: Vec::new(),
-                },
-                input: Input {
+                t: 0.1 * k as f64,
+                bodies: Vec::new(),
+                inputs: vec![Input {
                     f: *f,
                     moment: nalgebra::Vector3::zeros(),
-                },
+                }],
                 control: vec![0.1 * k as f64, 0.01, 0.0, *e, 0.0],
             })
             .collect();

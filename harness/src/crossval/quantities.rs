@@ -1,9 +1,12 @@
-//! The quantities compared between two states of one model, each as a distance in its
-//! own unit.
+//! The quantities compared between two samples of one system, each as a distance in its
+//! own unit. A sample is a list of bodies — rigid (payload, vehicles: x, v, R, Ω) and
+//! links (point mass x, v; direction q, ω) — and the inputs of every vehicle, so that a
+//! single vehicle with its cable (Ch. 2–3) and an assembly (Ch. 4) are compared by the
+//! same code.
 
-use slung_geometry::{log_so3, Vec3};
-use slung_models::VehicleModel;
-use slung_plant::{Input, State};
+use slung_geometry::{log_so3, Mat3, Vec3};
+use slung_models::{PayloadAssembly, VehicleModel};
+use slung_plant::{AssemblyState, Input, State};
 
 /// What a compared quantity is, which fixes its unit and default tolerance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,114 +36,302 @@ impl Kind {
     }
 }
 
-/// One sample of a run: the state at an output time and the input held from it.
+/// How a body turns: a rigid body's attitude or a link's direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Orientation {
+    /// R (body → inertial) and Ω (body frame).
+    Rigid { r: Mat3, omega: Vec3 },
+    /// q ∈ S² and ω (inertial, q·ω = 0).
+    Link { q: Vec3, omega: Vec3 },
+}
+
+/// One body of a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodySample {
+    /// Position of its centre of mass (a link: its point mass), m, thesis frame.
+    pub x: Vec3,
+    /// Its velocity, m/s.
+    pub v: Vec3,
+    /// Its attitude or direction.
+    pub orientation: Orientation,
+}
+
+/// One sample of a run: the bodies at an output time and the inputs held from it.
 #[derive(Clone, Debug)]
 pub struct Sample {
-    /// The state.
-    pub state: State,
-    /// The input held over the step starting there.
-    pub input: Input,
+    /// t, s.
+    pub t: f64,
+    /// The bodies, in the order of the system's [`Layout`].
+    pub bodies: Vec<BodySample>,
+    /// The input of every vehicle, held over the step starting there.
+    pub inputs: Vec<Input>,
     /// The controller's diagnostics row there (the `control.csv` columns); empty for an
     /// open loop.
     pub control: Vec<f64>,
 }
 
-/// The compared quantities of `model`, in order, with their kinds.
-pub fn quantity_names(model: &VehicleModel) -> Vec<(String, Kind)> {
-    let q = &model.quadrotor.name;
-    let mut v = vec![
-        (format!("{q} position"), Kind::Position),
-        (format!("{q} attitude"), Kind::Angle),
-        (format!("{q} velocity"), Kind::Velocity),
-        (format!("{q} body rate"), Kind::Rate),
-    ];
-    for l in &model.cable {
-        v.push((format!("{} position", l.name), Kind::Position));
-        v.push((format!("{} direction", l.name), Kind::Angle));
-        v.push((format!("{} velocity", l.name), Kind::Velocity));
-        v.push((format!("{} angular velocity", l.name), Kind::Rate));
+/// Whether a body is rigid or a cable link.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyKind {
+    /// A rigid body on SE(3).
+    Rigid,
+    /// A cable link on S².
+    Link,
+}
+
+/// The names of a system's bodies and vehicles, in sample order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Every body with its kind.
+    pub bodies: Vec<(String, BodyKind)>,
+    /// Every vehicle (one input each).
+    pub vehicles: Vec<String>,
+}
+
+impl Layout {
+    /// A quadrotor with its cable: the vehicle, then links vehicle to payload.
+    pub fn vehicle(model: &VehicleModel) -> Self {
+        let mut bodies = vec![(model.quadrotor.name.clone(), BodyKind::Rigid)];
+        bodies.extend(model.cable.iter().map(|l| (l.name.clone(), BodyKind::Link)));
+        Self {
+            bodies,
+            vehicles: vec![model.quadrotor.name.clone()],
+        }
     }
-    v.push((format!("{q} input"), Kind::Input));
+
+    /// An assembly: the payload, then per vehicle its links (vehicle to payload) and the
+    /// vehicle.
+    pub fn assembly(model: &PayloadAssembly) -> Self {
+        let mut bodies = vec![(model.payload.name.clone(), BodyKind::Rigid)];
+        for c in &model.carriers {
+            bodies.extend(c.cable.iter().map(|l| (l.name.clone(), BodyKind::Link)));
+            bodies.push((c.quadrotor.name.clone(), BodyKind::Rigid));
+        }
+        Self {
+            bodies,
+            vehicles: model
+                .carriers
+                .iter()
+                .map(|c| c.quadrotor.name.clone())
+                .collect(),
+        }
+    }
+}
+
+/// How the components of a quantity are measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// A vector: Euclidean distance.
+    Vector,
+    /// The nine entries of R: ‖R − R_ref‖_F/√2 (the angle to first order).
+    Rotation,
+    /// A direction q: the angle after normalising.
+    Direction,
+    /// (f, M): |Δf| + ‖ΔM‖.
+    Input,
+}
+
+/// One compared quantity.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Quantity {
+    /// Name, e.g. "payload position".
+    pub name: String,
+    /// Kind (unit, tolerance).
+    pub kind: Kind,
+    /// How its components are measured.
+    pub shape: Shape,
+}
+
+/// The compared quantities of a layout, in order: per body position, attitude or
+/// direction, velocity, rate; then per vehicle its input.
+pub fn quantities(layout: &Layout) -> Vec<Quantity> {
+    let q = |name: String, kind, shape| Quantity { name, kind, shape };
+    let mut v = Vec::new();
+    for (b, k) in &layout.bodies {
+        v.push(q(format!("{b} position"), Kind::Position, Shape::Vector));
+        match k {
+            BodyKind::Rigid => {
+                v.push(q(format!("{b} attitude"), Kind::Angle, Shape::Rotation));
+                v.push(q(format!("{b} velocity"), Kind::Velocity, Shape::Vector));
+                v.push(q(format!("{b} body rate"), Kind::Rate, Shape::Vector));
+            }
+            BodyKind::Link => {
+                v.push(q(format!("{b} direction"), Kind::Angle, Shape::Direction));
+                v.push(q(format!("{b} velocity"), Kind::Velocity, Shape::Vector));
+                v.push(q(
+                    format!("{b} angular velocity"),
+                    Kind::Rate,
+                    Shape::Vector,
+                ));
+            }
+        }
+    }
+    for name in &layout.vehicles {
+        v.push(q(format!("{name} input"), Kind::Input, Shape::Input));
+    }
     v
+}
+
+/// The names and kinds of the quantities of a single-vehicle model.
+pub fn quantity_names(model: &VehicleModel) -> Vec<(String, Kind)> {
+    quantities(&Layout::vehicle(model))
+        .into_iter()
+        .map(|q| (q.name, q.kind))
+        .collect()
 }
 
 fn angle_between(a: &Vec3, b: &Vec3) -> f64 {
     a.cross(b).norm().atan2(a.dot(b))
 }
 
-/// The distances between `a` and `b` for each quantity of [`quantity_names`].
-pub fn compare(model: &VehicleModel, a: &Sample, b: &Sample, out: &mut Vec<f64>) {
-    out.clear();
-    let (sa, sb) = (&a.state, &b.state);
-    out.push((sa.body.x - sb.body.x).norm());
-    out.push(log_so3(&(sa.body.r.transpose() * sb.body.r)).norm());
-    out.push((sa.body.v - sb.body.v).norm());
-    out.push((sa.body.omega - sb.body.omega).norm());
-    let (pa, pb) = (sa.link_positions(model), sb.link_positions(model));
-    let (va, vb) = (sa.link_velocities(model), sb.link_velocities(model));
-    for i in 0..model.link_count() {
-        out.push((pa[i] - pb[i]).norm());
-        out.push(angle_between(&sa.links[i].q, &sb.links[i].q));
-        out.push((va[i] - vb[i]).norm());
-        out.push((sa.links[i].omega - sb.links[i].omega).norm());
+/// The sample of a single vehicle's state.
+pub fn vehicle_sample(model: &VehicleModel, s: &State, input: &Input, control: &[f64]) -> Sample {
+    let mut bodies = vec![BodySample {
+        x: s.body.x,
+        v: s.body.v,
+        orientation: Orientation::Rigid {
+            r: s.body.r,
+            omega: s.body.omega,
+        },
+    }];
+    let (p, v) = (s.link_positions(model), s.link_velocities(model));
+    for (i, l) in s.links.iter().enumerate() {
+        bodies.push(BodySample {
+            x: p[i],
+            v: v[i],
+            orientation: Orientation::Link {
+                q: l.q,
+                omega: l.omega,
+            },
+        });
     }
-    out.push((a.input.f - b.input.f).abs() + (a.input.moment - b.input.moment).norm());
+    Sample {
+        t: s.t,
+        bodies,
+        inputs: vec![*input],
+        control: control.to_vec(),
+    }
+}
+
+/// The sample of an assembly's state, in the order of [`Layout::assembly`].
+pub fn assembly_sample(
+    model: &PayloadAssembly,
+    s: &AssemblyState,
+    inputs: &[Input],
+    control: &[f64],
+) -> Sample {
+    let p = &s.payload;
+    let mut bodies = vec![BodySample {
+        x: p.x,
+        v: p.v,
+        orientation: Orientation::Rigid {
+            r: p.r,
+            omega: p.omega,
+        },
+    }];
+    for (i, c) in s.carriers.iter().enumerate() {
+        for (pt, l) in s.link_points(model, i).iter().zip(&c.links) {
+            bodies.push(BodySample {
+                x: pt.x,
+                v: pt.v,
+                orientation: Orientation::Link {
+                    q: l.q,
+                    omega: l.omega,
+                },
+            });
+        }
+        let vb = s.vehicle(model, i);
+        bodies.push(BodySample {
+            x: vb.x,
+            v: vb.v,
+            orientation: Orientation::Rigid {
+                r: vb.r,
+                omega: vb.omega,
+            },
+        });
+    }
+    Sample {
+        t: s.t,
+        bodies,
+        inputs: inputs.to_vec(),
+        control: control.to_vec(),
+    }
+}
+
+/// The distances between `a` and `b` for each quantity of [`quantities`].
+pub fn compare(a: &Sample, b: &Sample, out: &mut Vec<f64>) {
+    out.clear();
+    for (x, y) in a.bodies.iter().zip(&b.bodies) {
+        out.push((x.x - y.x).norm());
+        match (&x.orientation, &y.orientation) {
+            (Orientation::Rigid { r: ra, omega: wa }, Orientation::Rigid { r: rb, omega: wb }) => {
+                out.push(log_so3(&(ra.transpose() * rb)).norm());
+                out.push((x.v - y.v).norm());
+                out.push((wa - wb).norm());
+            }
+            (Orientation::Link { q: qa, omega: wa }, Orientation::Link { q: qb, omega: wb }) => {
+                out.push(angle_between(qa, qb));
+                out.push((x.v - y.v).norm());
+                out.push((wa - wb).norm());
+            }
+            _ => {
+                out.extend([f64::INFINITY; 3]);
+            }
+        }
+    }
+    for (u, w) in a.inputs.iter().zip(&b.inputs) {
+        out.push((u.f - w.f).abs() + (u.moment - w.moment).norm());
+    }
 }
 
 /// The quantities of one sample as vectors (for Richardson extrapolation), in the order
-/// of [`quantity_names`]: position / velocity / rate vectors as they are, attitudes as the
+/// of [`quantities`]: position / velocity / rate vectors as they are, attitudes as the
 /// nine entries of R, link directions as q, the input as (f, M).
-pub fn components(model: &VehicleModel, s: &Sample) -> Vec<Vec<f64>> {
-    let st = &s.state;
+pub fn components(s: &Sample) -> Vec<Vec<f64>> {
     let v3 = |v: &Vec3| vec![v.x, v.y, v.z];
-    let mut out = vec![
-        v3(&st.body.x),
-        st.body.r.iter().copied().collect(),
-        v3(&st.body.v),
-        v3(&st.body.omega),
-    ];
-    let (p, v) = (st.link_positions(model), st.link_velocities(model));
-    for i in 0..model.link_count() {
-        out.push(v3(&p[i]));
-        out.push(v3(&st.links[i].q));
-        out.push(v3(&v[i]));
-        out.push(v3(&st.links[i].omega));
+    let mut out = Vec::new();
+    for b in &s.bodies {
+        out.push(v3(&b.x));
+        match &b.orientation {
+            Orientation::Rigid { r, omega } => {
+                out.push(r.iter().copied().collect());
+                out.push(v3(&b.v));
+                out.push(v3(omega));
+            }
+            Orientation::Link { q, omega } => {
+                out.push(v3(q));
+                out.push(v3(&b.v));
+                out.push(v3(omega));
+            }
+        }
     }
-    out.push(vec![
-        s.input.f,
-        s.input.moment.x,
-        s.input.moment.y,
-        s.input.moment.z,
-    ]);
+    for u in &s.inputs {
+        out.push(vec![u.f, u.moment.x, u.moment.y, u.moment.z]);
+    }
     out
 }
 
 /// The distance between an extrapolated component vector and the reference's, in the
-/// quantity's unit: Euclidean for vectors; for an attitude ‖R − R_ref‖_F/√2 (equal to the
-/// angle to first order; the extrapolated R is not exactly a rotation); for a direction
-/// the angle after normalising.
-pub fn component_distance(kind_is_attitude: bool, kind: Kind, x: &[f64], r: &[f64]) -> f64 {
-    let d: f64 = x
-        .iter()
-        .zip(r)
-        .map(|(a, b)| (a - b).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    match kind {
-        Kind::Angle if kind_is_attitude => d / std::f64::consts::SQRT_2,
-        Kind::Angle => {
+/// quantity's unit (see [`Shape`]; the extrapolated R is not exactly a rotation).
+pub fn component_distance(shape: Shape, x: &[f64], r: &[f64]) -> f64 {
+    let d = || -> f64 {
+        x.iter()
+            .zip(r)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    match shape {
+        Shape::Vector => d(),
+        Shape::Rotation => d() / std::f64::consts::SQRT_2,
+        Shape::Direction => {
             let a = Vec3::new(x[0], x[1], x[2]).normalize();
             let b = Vec3::new(r[0], r[1], r[2]);
             angle_between(&a, &b)
         }
-        Kind::Input => {
-            x.iter()
-                .zip(r)
-                .enumerate()
-                .map(|(i, (a, b))| if i == 0 { (a - b).abs() } else { 0.0 })
-                .sum::<f64>()
+        Shape::Input => {
+            (x[0] - r[0]).abs()
                 + ((x[1] - r[1]).powi(2) + (x[2] - r[2]).powi(2) + (x[3] - r[3]).powi(2)).sqrt()
         }
-        _ => d,
     }
 }

@@ -3,7 +3,6 @@
 //! only meaningful over horizons where this stays below the tolerance.
 
 use slung_geometry::{exp_so3, project_tangent, Vec3};
-use slung_plant::PlantError;
 
 use super::quantities::{compare, Sample};
 use crate::scenario::Scenario;
@@ -23,17 +22,13 @@ pub struct Sensitivity {
     pub perturbations: Vec<String>,
 }
 
-/// Runs `reference` (a function from a scenario to its samples) on perturbed copies of
-/// `scenario` and measures the distance to `nominal`.
-pub fn reference_sensitivity(
-    scenario: &Scenario,
-    nominal: &[Sample],
-    reference: &dyn Fn(&Scenario) -> Result<Vec<Sample>, PlantError>,
-) -> Result<Sensitivity, PlantError> {
+/// The perturbed copies of a vehicle scenario: the vehicle's attitude rotated by
+/// [`TILT`] about b₁ (a closed loop that tumbles or saturates can be as sensitive to it as
+/// a chain is to its last link), the last link tilted by [`TILT`], and every link inertia
+/// (as the engine has it) changed by [`INERTIA_CHANGE`].
+pub fn vehicle_variants(scenario: &Scenario) -> Vec<(String, Scenario)> {
     let mut variants: Vec<(String, Scenario)> = Vec::new();
     {
-        // Every model has a vehicle: a closed loop that tumbles or saturates can be as
-        // sensitive to its attitude as a chain is to its last link.
         let mut s = scenario.clone();
         s.initial.body.r *= exp_so3(&(Vec3::x() * TILT));
         variants.push((
@@ -43,16 +38,7 @@ pub fn reference_sensitivity(
     }
     if let Some(last) = scenario.initial.links.last() {
         let mut s = scenario.clone();
-        let q = last.q;
-        // An axis perpendicular to q.
-        let axis = q
-            .cross(&if q.x.abs() < 0.9 {
-                Vec3::x()
-            } else {
-                Vec3::y()
-            })
-            .normalize();
-        let nq = exp_so3(&(axis * TILT)) * q;
+        let nq = tilt(&last.q);
         let l = s.initial.links.last_mut().expect("a link");
         l.q = nq;
         l.omega = project_tangent(&nq, &l.omega);
@@ -69,29 +55,39 @@ pub fn reference_sensitivity(
         }
         variants.push((format!("link inertias × {}", 1.0 + INERTIA_CHANGE), s));
     }
-    let mut distance = vec![Vec::new(); nominal.len()];
+    variants
+}
+
+/// `q` tilted by [`TILT`] about an axis perpendicular to it.
+pub fn tilt(q: &Vec3) -> Vec3 {
+    let axis = q
+        .cross(&if q.x.abs() < 0.9 {
+            Vec3::x()
+        } else {
+            Vec3::y()
+        })
+        .normalize();
+    exp_so3(&(axis * TILT)) * q
+}
+
+/// The sensitivity of `nominal` to the `perturbed` runs (labelled), with `nq` quantities.
+pub fn sensitivity(
+    nominal: &[Sample],
+    perturbed: &[(String, Vec<Sample>)],
+    nq: usize,
+) -> Sensitivity {
+    let mut distance = vec![vec![0.0_f64; nq]; nominal.len()];
     let mut buf = Vec::new();
-    for (_, v) in &variants {
-        let run = reference(v)?;
-        for (k, (a, b)) in nominal.iter().zip(&run).enumerate() {
-            compare(&scenario.model, a, b, &mut buf);
-            if distance[k].is_empty() {
-                distance[k] = buf.clone();
-            } else {
-                for (d, x) in distance[k].iter_mut().zip(&buf) {
-                    *d = d.max(*x);
-                }
+    for (_, run) in perturbed {
+        for (k, (a, b)) in nominal.iter().zip(run).enumerate() {
+            compare(a, b, &mut buf);
+            for (d, x) in distance[k].iter_mut().zip(&buf) {
+                *d = d.max(*x);
             }
         }
     }
-    let nq = super::quantity_names(&scenario.model).len();
-    for d in &mut distance {
-        if d.is_empty() {
-            *d = vec![0.0; nq];
-        }
-    }
-    Ok(Sensitivity {
+    Sensitivity {
         distance,
-        perturbations: variants.into_iter().map(|(n, _)| n).collect(),
-    })
+        perturbations: perturbed.iter().map(|(n, _)| n.clone()).collect(),
+    }
 }

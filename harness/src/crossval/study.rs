@@ -4,12 +4,37 @@
 use slung_plant::{Plant, PlantError};
 
 use super::outcomes::{compare_outcomes, outcomes, OutcomeResult};
-use super::quantities::{compare, component_distance, components, quantity_names, Kind, Sample};
-use super::sensitivity::{reference_sensitivity, Sensitivity};
+use super::quantities::{
+    compare, component_distance, components, quantities as quantity_list, vehicle_sample, Kind,
+    Layout, Sample,
+};
+use super::sensitivity::{sensitivity, vehicle_variants, Sensitivity};
 use crate::control::recorded_run::simulate_with_control;
 use crate::run::instrumented_controller_for;
 use crate::scenario::Scenario;
 use crate::HarnessError;
+
+/// What a study compares: one system (a vehicle scenario, an assembly scenario), its
+/// reference runs and its engine runs, all as [`Sample`]s in the order of its layout.
+pub trait Subject {
+    /// Scenario name.
+    fn name(&self) -> String;
+    /// The bodies and vehicles of its samples.
+    fn layout(&self) -> Layout;
+    /// The control step, s.
+    fn control_step(&self) -> f64;
+    /// The output step, s.
+    fn output_step(&self) -> f64;
+    /// The reference run.
+    fn reference(&self) -> Result<Vec<Sample>, HarnessError>;
+    /// The reference on copies perturbed far below what a comparison resolves, each with
+    /// a label (DESIGN.md §5).
+    fn perturbed_references(&self) -> Result<Vec<(String, Vec<Sample>)>, HarnessError>;
+    /// The engine at `substeps` per control step.
+    fn engine(&self, substeps: usize) -> Result<Vec<Sample>, HarnessError>;
+    /// The controller's diagnostics columns, for a closed loop.
+    fn control_columns(&self) -> Option<Vec<String>>;
+}
 
 /// Default engine ladder.
 pub const DEFAULT_LADDER: [usize; 5] = [1, 2, 4, 8, 16];
@@ -159,12 +184,9 @@ pub struct Study {
 /// Samples of `scenario` on `plant`, with the controller's diagnostics.
 pub fn samples(scenario: &Scenario, plant: &mut dyn Plant) -> Result<Vec<Sample>, HarnessError> {
     let mut out = Vec::new();
+    let model = scenario.model.clone();
     simulate_with_control(scenario, plant, false, |s, u, c| {
-        out.push(Sample {
-            state: s.clone(),
-            input: *u,
-            control: c.map(<[f64]>::to_vec).unwrap_or_default(),
-        });
+        out.push(vehicle_sample(&model, s, u, c.unwrap_or(&[])));
         Ok(())
     })?;
     Ok(out)
@@ -181,20 +203,79 @@ fn observed_order(coarse: f64, fine: f64, ratio: f64, floor: f64) -> Option<f64>
 /// Builds the engine plant of a scenario at a given substep count.
 pub type EngineBuilder<'a> = &'a dyn Fn(&Scenario, usize) -> Result<Box<dyn Plant>, PlantError>;
 
-/// Runs the study. `reference` simulates a scenario on the reference plant (the
-/// analytic plant with the engine's link inertia modelled); `engine` builds the engine
-/// plant of a scenario at a given substep count.
+/// A vehicle scenario as a [`Subject`]: `reference` simulates a scenario on the
+/// reference plant, `engine` builds the engine plant of a scenario at a substep count.
+pub struct VehicleSubject<'a> {
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// The reference simulation of a (possibly perturbed) scenario.
+    pub reference: &'a dyn Fn(&Scenario) -> Result<Vec<Sample>, PlantError>,
+    /// The engine plant at a substep count.
+    pub engine: EngineBuilder<'a>,
+}
+
+impl Subject for VehicleSubject<'_> {
+    fn name(&self) -> String {
+        self.scenario.name.clone()
+    }
+    fn layout(&self) -> Layout {
+        Layout::vehicle(&self.scenario.model)
+    }
+    fn control_step(&self) -> f64 {
+        self.scenario.control_step
+    }
+    fn output_step(&self) -> f64 {
+        self.scenario.control_step * self.scenario.output_every as f64
+    }
+    fn reference(&self) -> Result<Vec<Sample>, HarnessError> {
+        Ok((self.reference)(self.scenario)?)
+    }
+    fn perturbed_references(&self) -> Result<Vec<(String, Vec<Sample>)>, HarnessError> {
+        vehicle_variants(self.scenario)
+            .into_iter()
+            .map(|(label, s)| Ok((label, (self.reference)(&s)?)))
+            .collect()
+    }
+    fn engine(&self, substeps: usize) -> Result<Vec<Sample>, HarnessError> {
+        let mut plant = (self.engine)(self.scenario, substeps)?;
+        samples(self.scenario, plant.as_mut())
+    }
+    fn control_columns(&self) -> Option<Vec<String>> {
+        instrumented_controller_for(self.scenario).map(|c| c.columns())
+    }
+}
+
+/// Runs the study of a vehicle scenario (see [`VehicleSubject`]).
 pub fn run_study(
     scenario: &Scenario,
     options: &StudyOptions,
     reference: &dyn Fn(&Scenario) -> Result<Vec<Sample>, PlantError>,
     engine: EngineBuilder<'_>,
 ) -> Result<Study, HarnessError> {
-    let model = &scenario.model;
-    let names = quantity_names(model);
-    let nominal = reference(scenario)?;
-    let sens: Sensitivity = reference_sensitivity(scenario, &nominal, reference)?;
-    let times: Vec<f64> = nominal.iter().map(|s| s.state.t).collect();
+    study(
+        &VehicleSubject {
+            scenario,
+            reference,
+            engine,
+        },
+        options,
+    )
+}
+
+/// Runs the study of any subject.
+pub fn study(subject: &dyn Subject, options: &StudyOptions) -> Result<Study, HarnessError> {
+    let qs = quantity_list(&subject.layout());
+    let names: Vec<(String, Kind)> = qs.iter().map(|q| (q.name.clone(), q.kind)).collect();
+    let nominal = subject.reference()?;
+    let perturbed = subject.perturbed_references()?;
+    let sens: Sensitivity = sensitivity(&nominal, &perturbed, names.len());
+    let times: Vec<f64> = nominal.iter().map(|s| s.t).collect();
+    if times.len() < 2 {
+        return Err(HarnessError::Other(format!(
+            "{}: a cross-validation needs at least two output samples",
+            subject.name()
+        )));
+    }
 
     // The horizon.
     let (horizon_idx, horizon_reason) = match options.horizon {
@@ -203,7 +284,7 @@ pub fn run_study(
                 .partition_point(|t| *t <= h + 1e-12)
                 .saturating_sub(1)
                 .max(1.min(times.len() - 1));
-            (k, format!("given in the scenario ({h} s)"))
+            (k, format!("given ({h} s)"))
         }
         None => {
             // The first sample at which the reference's own sensitivity of any position or
@@ -239,8 +320,8 @@ pub fn run_study(
                     HORIZON_BUDGET
                 ),
                 None => format!(
-                    "derived: the whole run (the reference's own sensitivity of every \
-                     quantity stays within {} of its tolerance)",
+                    "derived: the whole run (the reference's own sensitivity of every position and angle \
+                     stays within {} of its tolerance)",
                     HORIZON_BUDGET
                 ),
             };
@@ -252,13 +333,21 @@ pub fn run_study(
     // The engine ladder.
     let mut runs: Vec<Vec<Sample>> = Vec::new();
     for &k in &options.ladder {
-        let mut plant = engine(scenario, k)?;
-        runs.push(samples(scenario, plant.as_mut())?);
+        let run = subject.engine(k)?;
+        if run.len() != nominal.len() {
+            return Err(HarnessError::Other(format!(
+                "{}: the engine at {k} substeps gave {} samples, the reference {}",
+                subject.name(),
+                run.len(),
+                nominal.len()
+            )));
+        }
+        runs.push(run);
     }
     let steps: Vec<f64> = options
         .ladder
         .iter()
-        .map(|&k| scenario.control_step / k as f64)
+        .map(|&k| subject.control_step() / k as f64)
         .collect();
 
     let nq = names.len();
@@ -267,7 +356,7 @@ pub fn run_study(
     let mut buf = Vec::new();
     for (r, run) in runs.iter().enumerate() {
         for k in 0..=horizon_idx {
-            compare(model, &nominal[k], &run[k], &mut buf);
+            compare(&nominal[k], &run[k], &mut buf);
             for q in 0..nq {
                 errors[r][q][k] = buf[q];
             }
@@ -297,19 +386,18 @@ pub fn run_study(
     let mut gaps = vec![0.0_f64; nq_all];
     let mut uncertainties = vec![if nr >= 3 { 0.0 } else { f64::NAN }; nq_all];
     for k in window_start..=horizon_idx {
-        let comps_ref = components(model, &nominal[k]);
+        let comps_ref = components(&nominal[k]);
         let c: Vec<Vec<Vec<f64>>> = (nr.saturating_sub(3)..nr)
-            .map(|r| components(model, &runs[r][k]))
+            .map(|r| components(&runs[r][k]))
             .collect();
         let m = c.len();
-        for (q, (_, kind)) in names.iter().enumerate() {
-            let is_attitude = q == 1;
+        for (q, quantity) in qs.iter().enumerate() {
+            let shape = quantity.shape;
             let ext = extrapolate(&c[m - 1][q], &c[m - 2][q], ratio_pow(nr - 1, nr - 2));
-            gaps[q] = gaps[q].max(component_distance(is_attitude, *kind, &ext, &comps_ref[q]));
+            gaps[q] = gaps[q].max(component_distance(shape, &ext, &comps_ref[q]));
             if m >= 3 {
                 let ext2 = extrapolate(&c[m - 2][q], &c[m - 3][q], ratio_pow(nr - 2, nr - 3));
-                uncertainties[q] =
-                    uncertainties[q].max(component_distance(is_attitude, *kind, &ext, &ext2));
+                uncertainties[q] = uncertainties[q].max(component_distance(shape, &ext, &ext2));
             }
         }
     }
@@ -420,9 +508,8 @@ pub fn run_study(
         });
     }
     // The thesis' outcomes, for a closed loop.
-    let outcomes = match instrumented_controller_for(scenario) {
-        Some(c) => {
-            let cols = c.columns();
+    let outcomes = match subject.control_columns() {
+        Some(cols) => {
             let reference = outcomes(&nominal, &cols);
             let rungs: Vec<_> = runs.iter().map(|r| outcomes(r, &cols)).collect();
             compare_outcomes(
@@ -430,7 +517,7 @@ pub fn run_study(
                 &rungs,
                 &options.ladder,
                 options.expected_order,
-                scenario.control_step * scenario.output_every as f64,
+                subject.output_step(),
                 horizon_idx + 1 == times.len(),
             )
         }
@@ -438,7 +525,7 @@ pub fn run_study(
     };
     let pass = quantities.iter().all(|q| q.pass) && outcomes.iter().all(|o| o.pass);
     Ok(Study {
-        scenario: scenario.name.clone(),
+        scenario: subject.name(),
         ladder: options.ladder.clone(),
         steps,
         horizon,
