@@ -1,6 +1,7 @@
 //! The slung harness: scenarios in TOML, runs on either plant, traces, and the command
 //! line (`slung`), kept thin over these modules.
 
+pub mod assembly;
 pub mod atomic_csv;
 pub mod cli;
 pub mod control;

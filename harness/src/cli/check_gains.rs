@@ -6,6 +6,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::assembly::gains::check_assembly_gains;
+use crate::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::control::gain_check::{check_gains, DomainOverrides};
 use crate::scenario::Scenario;
 use crate::HarnessError;
@@ -28,6 +30,20 @@ pub struct CheckGainsArgs {
 
 /// Runs it; true when every condition holds.
 pub fn execute(a: CheckGainsArgs) -> Result<bool, HarnessError> {
+    if scenario_kind(&a.scenario)? == ScenarioKind::Assembly {
+        // The Ch. 4 conditions are those of the linearised loop: no domain constants.
+        if a.psi1.is_some() || a.psi2.is_some() || a.ex_max.is_some() {
+            return Err(HarnessError::Other(
+                "--psi1, --psi2 and --ex-max are for the Ch. 2 geometric controller; an \
+                 assembly scenario's check has no domain constants"
+                    .into(),
+            ));
+        }
+        let s = AssemblyScenario::load(&a.scenario)?;
+        let report = check_assembly_gains(&s)?;
+        println!("{report}");
+        return Ok(report.all_hold());
+    }
     let scenario = Scenario::load(&a.scenario)?;
     let report = check_gains(
         &scenario,

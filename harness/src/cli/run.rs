@@ -5,6 +5,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::assembly::trace::AssemblyTraceWriter;
+use crate::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::control::control_trace::ControlTraceWriter;
 use crate::control::recorded_run::simulate_with_control;
 use crate::plants::{self, PlantKind};
@@ -35,6 +37,9 @@ pub struct RunArgs {
 
 /// Runs it.
 pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
+    if scenario_kind(&a.scenario)? == ScenarioKind::Assembly {
+        return execute_assembly(a);
+    }
     let scenario = Scenario::load(&a.scenario)?;
     std::fs::create_dir_all(&a.out).map_err(|source| HarnessError::Io {
         path: a.out.clone(),
@@ -102,6 +107,91 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
     )?;
     eprintln!(
         "{}: {} steps on the {} plant in {:.3} s ({:.0}× real time); wrote {}{} and run.json",
+        scenario.name,
+        outcome.steps,
+        a.plant.name(),
+        outcome.wall_seconds,
+        scenario.duration / outcome.wall_seconds.max(1e-12),
+        trace_path.display(),
+        if closed_loop { ", control.csv" } else { "" }
+    );
+    if a.plots {
+        let written = crate::plot::plot_dir(&a.out, None)?;
+        eprintln!(
+            "wrote {} plots to {}",
+            written.len(),
+            a.out.join("plots").display()
+        );
+    }
+    Ok(())
+}
+
+fn create_out(dir: &std::path::Path) -> Result<(), HarnessError> {
+    std::fs::create_dir_all(dir).map_err(|source| HarnessError::Io {
+        path: dir.to_path_buf(),
+        what: "cannot create the output directory",
+        source,
+    })
+}
+
+/// `slung run` of an assembly scenario (thesis Ch. 4): trace.csv, control.csv (closed
+/// loop), run.json and, with `--plots`, the §4.5 panels.
+fn execute_assembly(a: RunArgs) -> Result<(), HarnessError> {
+    let scenario = AssemblyScenario::load(&a.scenario)?;
+    create_out(&a.out)?;
+    let mut plant = crate::assembly::build_plant(a.plant, &scenario)?;
+    let trace_path = a.out.join("trace.csv");
+    let mut trace = AssemblyTraceWriter::create(&trace_path, &scenario.model)?;
+    let control_path = a.out.join("control.csv");
+    let mut control = match crate::assembly::control_columns(&scenario) {
+        Some(cols) => Some(ControlTraceWriter::create(
+            &control_path,
+            &cols,
+            "control trace",
+        )?),
+        None => {
+            if control_path.exists() {
+                std::fs::remove_file(&control_path).map_err(|source| HarnessError::Io {
+                    path: control_path.clone(),
+                    what: "cannot remove the stale control trace",
+                    source,
+                })?;
+            }
+            None
+        }
+    };
+    let progress = !a.quiet && std::io::stderr().is_terminal();
+    let outcome = crate::assembly::simulate(&scenario, plant.as_mut(), progress, |s, u, c| {
+        trace.write(s, u)?;
+        match (control.as_mut(), c) {
+            (Some(w), Some(row)) => w.write(row),
+            _ => Ok(()),
+        }
+    });
+    let outcome = match outcome {
+        Ok(o) => o,
+        Err(e) => {
+            let failed = trace.failed_path().display().to_string();
+            drop(trace);
+            drop(control);
+            return Err(HarnessError::Other(format!(
+                "{e}\n(the partial trace is in {failed}; {} was not touched)",
+                trace_path.display()
+            )));
+        }
+    };
+    let rows = trace.rows();
+    trace.finish()?;
+    let closed_loop = control.is_some();
+    if let Some(c) = control {
+        c.finish()?;
+    }
+    write_json_atomic(
+        &a.out.join("run.json"),
+        &crate::assembly::record::record(&scenario, a.plant.name(), &outcome, rows),
+    )?;
+    eprintln!(
+        "{}: {} steps on the {} plant in {:.3} s ({:.2}× real time); wrote {}{} and run.json",
         scenario.name,
         outcome.steps,
         a.plant.name(),

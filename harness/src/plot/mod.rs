@@ -53,7 +53,13 @@ pub fn plot_dir(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, HarnessE
         source,
     })?;
     let mut written = Vec::new();
-    for fig in panels::figures(&trace, control.as_ref()) {
+    // An assembly trace (thesis Ch. 4) gets the §4.5 panels.
+    let figures = if crate::assembly::plot::is_assembly_trace(&trace) {
+        crate::assembly::plot::figures(&trace, control.as_ref())
+    } else {
+        panels::figures(&trace, control.as_ref())
+    };
+    for fig in figures {
         let path = out.join(&fig.file);
         render::render(&fig, &path)
             .map_err(|e| HarnessError::Other(format!("{}: cannot draw: {e}", path.display())))?;

@@ -1,0 +1,82 @@
+//! Thesis Ch. 4 assemblies in the harness: n quadrotors on cables carrying one rigid
+//! payload. The counterpart of the single-vehicle modules, one concept per file:
+//!
+//! * [`scenario`]: [`AssemblyScenario`] from TOML (docs/scenario-format.md, "Assemblies");
+//! * [`control`]: `[controller] kind = "payload-assembly"` (Prop. 4.3) or open-loop inputs;
+//! * [`plant`]: [`build_plant`] on either plant;
+//! * [`run`]: [`simulate`] and the diagnostics columns [`control_columns`];
+//! * [`trace`]: the trace CSV (docs/trace-format.md, "Assemblies");
+//! * [`recorded`]: a run in memory; [`record`]: `run.json`;
+//! * [`summary`]: golden summaries; [`gains`]: `slung check-gains`; [`plot`]: the §4.5
+//!   panels.
+//!
+//! [`scenario_kind`] tells a vehicle scenario from an assembly one by the kind of its
+//! model file, so that every command can dispatch.
+
+pub mod control;
+pub mod gains;
+pub mod plant;
+pub mod plot;
+pub mod record;
+pub mod recorded;
+pub mod run;
+pub mod scenario;
+pub mod summary;
+pub mod trace;
+
+use std::path::Path;
+
+use serde::Deserialize;
+use slung_models::UrdfKind;
+
+pub use control::{AssemblyControl, AssemblyControllerSpec};
+pub use plant::{build_plant, build_plant_with, engine_equivalent};
+pub use run::{control_columns, simulate, AssemblyRunOutcome};
+pub use scenario::AssemblyScenario;
+
+use crate::HarnessError;
+
+/// Which kind of scenario a file is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScenarioKind {
+    /// One quadrotor with its cable ([`crate::scenario::Scenario`]).
+    Vehicle,
+    /// Several quadrotors carrying a payload ([`AssemblyScenario`]).
+    Assembly,
+}
+
+#[derive(Deserialize)]
+struct Peek {
+    model: Option<PeekModel>,
+}
+
+#[derive(Deserialize)]
+struct PeekModel {
+    file: Option<std::path::PathBuf>,
+}
+
+/// The kind of the scenario at `path`: an assembly when its `[model] file` is an assembly
+/// URDF (`slung_models::urdf_kind`), a vehicle otherwise (inline models are vehicles).
+/// Only the model's kind is read here; the loader of that kind checks everything else.
+pub fn scenario_kind(path: &Path) -> Result<ScenarioKind, HarnessError> {
+    let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Io {
+        path: path.to_path_buf(),
+        what: "cannot read the scenario",
+        source,
+    })?;
+    // Lenient on everything but the model: the full parse reports the rest.
+    let peek: Peek = toml::from_str(&text)
+        .map_err(|e| HarnessError::scenario(path, e.to_string().trim_end().to_string()))?;
+    let Some(file) = peek.model.and_then(|m| m.file) else {
+        return Ok(ScenarioKind::Vehicle);
+    };
+    let full = path
+        .parent()
+        .map(|d| d.join(&file))
+        .unwrap_or_else(|| file.clone());
+    match slung_models::urdf_kind(&full) {
+        Ok(UrdfKind::Assembly) => Ok(ScenarioKind::Assembly),
+        Ok(UrdfKind::Vehicle) => Ok(ScenarioKind::Vehicle),
+        Err(e) => Err(HarnessError::scenario(path, format!("[model] file: {e}"))),
+    }
+}
