@@ -11,10 +11,13 @@ use rayon::prelude::*;
 use slung_analytic::{AnalyticOptions, AnalyticPlant};
 use slung_plant::PlantError;
 
+use crate::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::crossval::hover_swing::hover_and_swing;
-use crate::crossval::{run_study, write_report, Sample, Study, StudyOptions};
+use crate::crossval::{
+    run_study, study, write_report, AssemblySubject, Sample, Study, StudyOptions,
+};
 use crate::plants::{self, engine_equivalent_model, PlantKind};
-use crate::scenario::Scenario;
+use crate::scenario::{CrossvalOptions, Scenario};
 use crate::summary::round;
 use crate::HarnessError;
 
@@ -77,14 +80,15 @@ pub fn engine_plant(s: &Scenario, k: usize) -> Result<Box<dyn slung_plant::Plant
     plants::build(PlantKind::Rapier, &s)
 }
 
-/// The study options of `scenario` with the command line's overrides.
+/// The study options of a scenario's `[crossval]` table with the command line's
+/// overrides.
 pub fn options_for(
-    scenario: &Scenario,
+    crossval: &CrossvalOptions,
     ladder: &[usize],
     long: bool,
     horizon: Option<f64>,
 ) -> Result<StudyOptions, HarnessError> {
-    let mut opts = StudyOptions::from_scenario(scenario);
+    let mut opts = StudyOptions::from_crossval(crossval);
     if long {
         opts.ladder = LONG_LADDER.to_vec();
     }
@@ -107,7 +111,8 @@ pub fn options_for(
     Ok(opts)
 }
 
-/// Cross-validates one scenario file, writing its report to `out`.
+/// Cross-validates one scenario file (a vehicle or an assembly), writing its report to
+/// `out`.
 pub fn crossval_file(
     path: &Path,
     ladder: &[usize],
@@ -115,10 +120,34 @@ pub fn crossval_file(
     horizon: Option<f64>,
     out: &Path,
 ) -> Result<(Study, PathBuf), HarnessError> {
-    let scenario = Scenario::load(path)?;
-    let opts = options_for(&scenario, ladder, long, horizon)?;
-    let study = run_study(&scenario, &opts, &reference_samples, &engine_plant)
-        .map_err(|e| HarnessError::Other(format!("{}: {e}", path.display())))?;
+    let in_file = |e: HarnessError| HarnessError::Other(format!("{}: {e}", path.display()));
+    let study = match scenario_kind(path)? {
+        ScenarioKind::Vehicle => {
+            let scenario = Scenario::load(path)?;
+            let opts = options_for(&scenario.crossval, ladder, long, horizon)?;
+            run_study(&scenario, &opts, &reference_samples, &engine_plant).map_err(in_file)?
+        }
+        ScenarioKind::Assembly => {
+            let full = AssemblyScenario::load(path)?;
+            let opts = options_for(&full.crossval, ladder, long, horizon)?;
+            // Simulate only to a given horizon: the Ch. 4 engine costs milliseconds per
+            // step. The outcomes of the cut run are reported, not judged.
+            let cut = opts.horizon.filter(|h| *h < full.duration).and_then(|h| {
+                let dt = full.output_step();
+                full.with_duration(((h / dt).ceil() * dt).min(full.duration))
+            });
+            let truncated = cut.is_some();
+            let scenario = cut.unwrap_or(full);
+            study(
+                &AssemblySubject {
+                    scenario: &scenario,
+                    truncated,
+                },
+                &opts,
+            )
+            .map_err(in_file)?
+        }
+    };
     let report = write_report(&study, out)?;
     Ok((study, report))
 }

@@ -4,6 +4,7 @@
 //! a verdict against tolerances given in the scenario or derived from the study itself.
 //! The method is documented in `docs/crossval.md`.
 
+mod assembly_subject;
 pub mod hover_swing;
 mod outcomes;
 mod quantities;
@@ -11,6 +12,7 @@ mod report;
 mod sensitivity;
 mod study;
 
+pub use assembly_subject::AssemblySubject;
 pub use outcomes::{compare_outcomes, outcomes, OutcomeKind, OutcomeResult, SETTLING_BAND};
 pub use quantities::{
     assembly_sample, compare, components, quantities, quantity_names, vehicle_sample, BodyKind,

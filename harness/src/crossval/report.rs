@@ -100,7 +100,7 @@ pub fn write_report(study: &Study, dir: &Path) -> Result<PathBuf, HarnessError> 
             md,
             "\n## Closed-loop outcomes\n\nThe outcomes the thesis judges its examples by, on the reference and on each engine rung; the engine's value extrapolated to h → 0 (a settling time is compared at the finest rung, to two output steps).{}\n",
             if study.outcomes.iter().any(|o| !o.judged) {
-                " The run is longer than the comparison horizon, so they are reported, not judged."
+                " The comparison horizon is shorter than the scenario (or the runs were cut at it), so they are reported, not judged."
             } else {
                 ""
             }

@@ -34,6 +34,11 @@ pub trait Subject {
     fn engine(&self, substeps: usize) -> Result<Vec<Sample>, HarnessError>;
     /// The controller's diagnostics columns, for a closed loop.
     fn control_columns(&self) -> Option<Vec<String>>;
+    /// True when the runs stop at the comparison horizon, before the scenario's end: the
+    /// outcomes are then not the scenario's and are reported, not judged.
+    fn truncated(&self) -> bool {
+        false
+    }
 }
 
 /// Default engine ladder.
@@ -93,7 +98,11 @@ pub struct StudyOptions {
 impl StudyOptions {
     /// The scenario's `[crossval]` options.
     pub fn from_scenario(s: &Scenario) -> Self {
-        let c = &s.crossval;
+        Self::from_crossval(&s.crossval)
+    }
+
+    /// Options from a `[crossval]` table.
+    pub fn from_crossval(c: &crate::scenario::CrossvalOptions) -> Self {
         Self {
             ladder: c.ladder.clone().unwrap_or_else(|| DEFAULT_LADDER.to_vec()),
             horizon: c.horizon,
@@ -518,7 +527,7 @@ pub fn study(subject: &dyn Subject, options: &StudyOptions) -> Result<Study, Har
                 &options.ladder,
                 options.expected_order,
                 subject.output_step(),
-                horizon_idx + 1 == times.len(),
+                horizon_idx + 1 == times.len() && !subject.truncated(),
             )
         }
         None => Vec::new(),
