@@ -288,41 +288,8 @@ impl Scenario {
         let err = |m: String| HarnessError::scenario(path, m);
         let file: ScenarioFile = toml::from_str(text).map_err(|e| err(toml_message(&e)))?;
 
-        finite("duration", file.duration).map_err(&err)?;
-        finite("control_step", file.control_step).map_err(&err)?;
-        if file.duration <= 0.0 {
-            return Err(err(format!(
-                "duration must be positive, got {}",
-                file.duration
-            )));
-        }
-        if file.control_step <= 0.0 {
-            return Err(err(format!(
-                "control_step must be positive, got {}",
-                file.control_step
-            )));
-        }
-        let steps = grid_count(file.duration, file.control_step).ok_or_else(|| {
-            err(format!(
-                "duration {} s is not a whole number of control steps of {} s",
-                file.duration, file.control_step
-            ))
-        })?;
-        let output_every = match file.output_step {
-            None => 1,
-            Some(o) => {
-                finite("output_step", o).map_err(&err)?;
-                if o <= 0.0 {
-                    return Err(err(format!("output_step must be positive, got {o}")));
-                }
-                grid_count(o, file.control_step).ok_or_else(|| {
-                    err(format!(
-                        "output_step {o} s is not a whole number of control steps of {} s",
-                        file.control_step
-                    ))
-                })?
-            }
-        };
+        let (steps, output_every) =
+            time_grid(file.duration, file.control_step, file.output_step).map_err(&err)?;
 
         let (model, model_source) = resolve_model(&file.model, path)?;
         model.validate().map_err(|e| err(format!("[model] {e}")))?;
@@ -358,37 +325,9 @@ impl Scenario {
                 .map_err(|e| err(format!("plant.analytic.solver: {e}")))?;
         }
         let rapier = file.plant.rapier;
-        if rapier.substeps == 0 {
-            return Err(err("plant.rapier.substeps must be at least 1".into()));
-        }
-        if !(rapier.link_inertia.is_finite() && rapier.link_inertia > 0.0) {
-            return Err(err(format!(
-                "plant.rapier.link_inertia must be finite and positive, got {}",
-                rapier.link_inertia
-            )));
-        }
+        check_rapier(&rapier).map_err(&err)?;
 
-        let cv = &file.crossval;
-        for (key, v) in [
-            ("crossval.horizon", cv.horizon),
-            ("crossval.position", cv.position),
-            ("crossval.angle", cv.angle),
-            ("crossval.velocity", cv.velocity),
-            ("crossval.rate", cv.rate),
-        ] {
-            if let Some(v) = v {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(err(format!("{key} must be finite and positive, got {v}")));
-                }
-            }
-        }
-        if let Some(l) = &cv.ladder {
-            if l.len() < 2 || l.contains(&0) || l.windows(2).any(|w| w[1] <= w[0]) {
-                return Err(err(format!(
-                    "crossval.ladder must list at least two increasing substep counts ≥ 1, got {l:?}"
-                )));
-            }
-        }
+        check_crossval(&file.crossval).map_err(&err)?;
 
         let name = file.name.clone().unwrap_or_else(|| {
             path.file_stem()
@@ -421,8 +360,83 @@ fn toml_message(e: &toml::de::Error) -> String {
     e.to_string().trim_end().to_string()
 }
 
-/// `a / b` as a whole number when it is one (to 1e-9 relative).
-fn grid_count(a: f64, b: f64) -> Option<usize> {
+/// The time grid of a scenario (the same rules for vehicles and assemblies): the number
+/// of control steps in `duration` and of control steps per output sample, or what is
+/// wrong, naming the key.
+pub(crate) fn time_grid(
+    duration: f64,
+    control_step: f64,
+    output_step: Option<f64>,
+) -> Result<(usize, usize), String> {
+    finite("duration", duration)?;
+    finite("control_step", control_step)?;
+    if duration <= 0.0 {
+        return Err(format!("duration must be positive, got {duration}"));
+    }
+    if control_step <= 0.0 {
+        return Err(format!("control_step must be positive, got {control_step}"));
+    }
+    let steps = grid_count(duration, control_step).ok_or_else(|| {
+        format!("duration {duration} s is not a whole number of control steps of {control_step} s")
+    })?;
+    let output_every = match output_step {
+        None => 1,
+        Some(o) => {
+            finite("output_step", o)?;
+            if o <= 0.0 {
+                return Err(format!("output_step must be positive, got {o}"));
+            }
+            grid_count(o, control_step).ok_or_else(|| {
+                format!(
+                    "output_step {o} s is not a whole number of control steps of {control_step} s"
+                )
+            })?
+        }
+    };
+    Ok((steps, output_every))
+}
+
+/// `[plant.rapier]` values that the engine can run.
+pub(crate) fn check_rapier(rapier: &RapierOptions) -> Result<(), String> {
+    if rapier.substeps == 0 {
+        return Err("plant.rapier.substeps must be at least 1".into());
+    }
+    if !(rapier.link_inertia.is_finite() && rapier.link_inertia > 0.0) {
+        return Err(format!(
+            "plant.rapier.link_inertia must be finite and positive, got {}",
+            rapier.link_inertia
+        ));
+    }
+    Ok(())
+}
+
+/// `[crossval]` values: positive finite tolerances and horizon, an increasing ladder.
+pub(crate) fn check_crossval(cv: &CrossvalOptions) -> Result<(), String> {
+    for (key, v) in [
+        ("crossval.horizon", cv.horizon),
+        ("crossval.position", cv.position),
+        ("crossval.angle", cv.angle),
+        ("crossval.velocity", cv.velocity),
+        ("crossval.rate", cv.rate),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{key} must be finite and positive, got {v}"));
+            }
+        }
+    }
+    if let Some(l) = &cv.ladder {
+        if l.len() < 2 || l.contains(&0) || l.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(format!(
+                "crossval.ladder must list at least two increasing substep counts ≥ 1, got {l:?}"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `a / b` as a whole number ≥ 1 when it is one (to 1e-9 relative).
+pub(crate) fn grid_count(a: f64, b: f64) -> Option<usize> {
     let r = a / b;
     let n = r.round();
     if n >= 1.0 && (r - n).abs() <= 1e-9 * n.max(1.0) {
@@ -432,7 +446,7 @@ fn grid_count(a: f64, b: f64) -> Option<usize> {
     }
 }
 
-fn finite(key: &str, v: f64) -> Result<(), String> {
+pub(crate) fn finite(key: &str, v: f64) -> Result<(), String> {
     if v.is_finite() {
         Ok(())
     } else {

@@ -11,7 +11,11 @@ use slung_geometry::{exp_so3, Mat3, Vec3};
 use slung_models::PayloadAssembly;
 use slung_plant::{AssemblyDisturbance, AssemblyState, Input, LinkState};
 
-use crate::scenario::{CrossvalOptions, RapierOptions, INITIAL_STATE_TOLERANCE};
+use crate::scenario::{
+    check_crossval, check_rapier, time_grid, CrossvalOptions, RapierOptions,
+    INITIAL_STATE_TOLERANCE,
+};
+pub(crate) use crate::scenario::{finite, grid_count};
 use crate::HarnessError;
 
 use super::control::{resolve_controller, AssemblyControl, ControllerSection};
@@ -209,41 +213,8 @@ impl AssemblyScenario {
         let err = |m: String| HarnessError::scenario(path, m);
         let file: File =
             toml::from_str(text).map_err(|e| err(e.to_string().trim_end().to_string()))?;
-        finite("duration", file.duration).map_err(&err)?;
-        finite("control_step", file.control_step).map_err(&err)?;
-        if file.duration <= 0.0 {
-            return Err(err(format!(
-                "duration must be positive, got {}",
-                file.duration
-            )));
-        }
-        if file.control_step <= 0.0 {
-            return Err(err(format!(
-                "control_step must be positive, got {}",
-                file.control_step
-            )));
-        }
-        let steps = grid_count(file.duration, file.control_step).ok_or_else(|| {
-            err(format!(
-                "duration {} s is not a whole number of control steps of {} s",
-                file.duration, file.control_step
-            ))
-        })?;
-        let output_every = match file.output_step {
-            None => 1,
-            Some(o) => {
-                finite("output_step", o).map_err(&err)?;
-                if o <= 0.0 {
-                    return Err(err(format!("output_step must be positive, got {o}")));
-                }
-                grid_count(o, file.control_step).ok_or_else(|| {
-                    err(format!(
-                        "output_step {o} s is not a whole number of control steps of {} s",
-                        file.control_step
-                    ))
-                })?
-            }
-        };
+        let (steps, output_every) =
+            time_grid(file.duration, file.control_step, file.output_step).map_err(&err)?;
 
         let full = path
             .parent()
@@ -293,15 +264,7 @@ impl AssemblyScenario {
                 .map_err(|e| err(format!("plant.analytic.solver: {e}")))?;
         }
         let rapier = file.plant.rapier;
-        if rapier.substeps == 0 {
-            return Err(err("plant.rapier.substeps must be at least 1".into()));
-        }
-        if !(rapier.link_inertia.is_finite() && rapier.link_inertia > 0.0) {
-            return Err(err(format!(
-                "plant.rapier.link_inertia must be finite and positive, got {}",
-                rapier.link_inertia
-            )));
-        }
+        check_rapier(&rapier).map_err(&err)?;
         check_crossval(&file.crossval).map_err(&err)?;
 
         let name = file.name.clone().unwrap_or_else(|| {
@@ -341,49 +304,6 @@ impl AssemblyScenario {
         s.duration = duration;
         s.steps = steps;
         Some(s)
-    }
-}
-
-fn check_crossval(cv: &CrossvalOptions) -> Result<(), String> {
-    for (key, v) in [
-        ("crossval.horizon", cv.horizon),
-        ("crossval.position", cv.position),
-        ("crossval.angle", cv.angle),
-        ("crossval.velocity", cv.velocity),
-        ("crossval.rate", cv.rate),
-    ] {
-        if let Some(v) = v {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{key} must be finite and positive, got {v}"));
-            }
-        }
-    }
-    if let Some(l) = &cv.ladder {
-        if l.len() < 2 || l.contains(&0) || l.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(format!(
-                "crossval.ladder must list at least two increasing substep counts ≥ 1, got {l:?}"
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// `a / b` as a whole number ≥ 1 when it is one (to 1e-9 relative).
-pub(crate) fn grid_count(a: f64, b: f64) -> Option<usize> {
-    let r = a / b;
-    let n = r.round();
-    if n >= 1.0 && (r - n).abs() <= 1e-9 * n.max(1.0) {
-        Some(n as usize)
-    } else {
-        None
-    }
-}
-
-pub(crate) fn finite(key: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(format!("{key} must be a finite number, got {v}"))
     }
 }
 

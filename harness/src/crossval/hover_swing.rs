@@ -100,28 +100,13 @@ fn assembly_text(name: &str, model: &PayloadAssembly, model_path: &Path) -> Stri
          # link and starting 90° further on each cable; the payload level and at rest.",
         ALPHA[0], ALPHA[1], ALPHA[2]
     );
-    let _ = writeln!(s, "name = {}", toml_str(name));
-    let _ = writeln!(
-        s,
-        "description = {}",
-        toml_str(&format!(
-            "{}: {} vehicles on cables of {:?} links, hover thrust, small moments, cables released bent",
-            model.name,
-            model.vehicle_count(),
-            model.carriers.iter().map(|c| c.cable.len()).collect::<Vec<_>>()
-        ))
+    let description = format!(
+        "{}: {} vehicles on cables of {:?} links, hover thrust, small moments, cables released bent",
+        model.name,
+        model.vehicle_count(),
+        model.carriers.iter().map(|c| c.cable.len()).collect::<Vec<_>>()
     );
-    let _ = writeln!(s, "duration = {ASSEMBLY_DURATION}");
-    let _ = writeln!(s, "control_step = 0.001");
-    let _ = writeln!(s, "output_step = 0.01\n");
-    let _ = writeln!(s, "[model]");
-    let _ = writeln!(
-        s,
-        "file = {}\n",
-        toml_str(&model_path.display().to_string())
-    );
-    let _ = writeln!(s, "[initial]");
-    let _ = writeln!(s, "x = [0.0, 0.0, 0.0]");
+    header(&mut s, name, &description, ASSEMBLY_DURATION, model_path);
     for (i, c) in model.carriers.iter().enumerate() {
         let _ = writeln!(s, "\n[[initial.vehicles]]");
         let _ = writeln!(s, "links = [");
@@ -184,27 +169,12 @@ fn scenario_text(name: &str, model: &VehicleModel, model_path: &Path) -> String 
          # {TILT_DEG}° from the vertical, the azimuth turning 110° per link.",
         ALPHA[0], ALPHA[1], ALPHA[2]
     );
-    let _ = writeln!(s, "name = {}", toml_str(name));
-    let _ = writeln!(
-        s,
-        "description = {}",
-        toml_str(&format!(
-            "{}: {} cable links, hover thrust, small constant moment, cable released bent",
-            model.name,
-            model.link_count()
-        ))
+    let description = format!(
+        "{}: {} cable links, hover thrust, small constant moment, cable released bent",
+        model.name,
+        model.link_count()
     );
-    let _ = writeln!(s, "duration = {DURATION}");
-    let _ = writeln!(s, "control_step = 0.001");
-    let _ = writeln!(s, "output_step = 0.01\n");
-    let _ = writeln!(s, "[model]");
-    let _ = writeln!(
-        s,
-        "file = {}\n",
-        toml_str(&model_path.display().to_string())
-    );
-    let _ = writeln!(s, "[initial]");
-    let _ = writeln!(s, "x = [0.0, 0.0, 0.0]");
+    header(&mut s, name, &description, DURATION, model_path);
     if model.link_count() == 0 {
         // No cable to swing: let the bare vehicle tumble instead.
         let _ = writeln!(s, "Omega = [0.5, -0.25, 1.0]");
@@ -218,6 +188,24 @@ fn scenario_text(name: &str, model: &VehicleModel, model_path: &Path) -> String 
     let _ = writeln!(s, "f = \"hover\"");
     let _ = writeln!(s, "M = [{:?}, {:?}, {:?}]", m.x, m.y, m.z);
     s
+}
+
+/// The lines every generated scenario starts with: name, description, the time grid
+/// (1 ms control step, 10 ms output), the model file, and `[initial]` at the origin.
+fn header(s: &mut String, name: &str, description: &str, duration: f64, model_path: &Path) {
+    let _ = writeln!(s, "name = {}", toml_str(name));
+    let _ = writeln!(s, "description = {}", toml_str(description));
+    let _ = writeln!(s, "duration = {duration}");
+    let _ = writeln!(s, "control_step = 0.001");
+    let _ = writeln!(s, "output_step = 0.01\n");
+    let _ = writeln!(s, "[model]");
+    let _ = writeln!(
+        s,
+        "file = {}\n",
+        toml_str(&model_path.display().to_string())
+    );
+    let _ = writeln!(s, "[initial]");
+    let _ = writeln!(s, "x = [0.0, 0.0, 0.0]");
 }
 
 fn toml_str(v: &str) -> String {
