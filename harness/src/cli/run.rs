@@ -105,13 +105,34 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
         &a.out.join("run.json"),
         &record(&scenario, a.plant.name(), &outcome, rows),
     )?;
+    finish(
+        &a,
+        &scenario.name,
+        (outcome.steps, outcome.wall_seconds, scenario.duration),
+        &trace_path,
+        closed_loop,
+    )
+}
+
+/// The line a finished run prints, and its plots when asked for. `timing` is (control
+/// steps, wall seconds, simulated seconds).
+fn finish(
+    a: &RunArgs,
+    name: &str,
+    timing: (usize, f64, f64),
+    trace_path: &std::path::Path,
+    closed_loop: bool,
+) -> Result<(), HarnessError> {
+    let (steps, wall, duration) = timing;
+    let factor = duration / wall.max(1e-12);
     eprintln!(
-        "{}: {} steps on the {} plant in {:.3} s ({:.0}× real time); wrote {}{} and run.json",
-        scenario.name,
-        outcome.steps,
+        "{name}: {steps} steps on the {} plant in {wall:.3} s ({}× real time); wrote {}{} and run.json",
         a.plant.name(),
-        outcome.wall_seconds,
-        scenario.duration / outcome.wall_seconds.max(1e-12),
+        if factor >= 10.0 {
+            format!("{factor:.0}")
+        } else {
+            format!("{factor:.2}")
+        },
         trace_path.display(),
         if closed_loop { ", control.csv" } else { "" }
     );
@@ -190,23 +211,11 @@ fn execute_assembly(a: RunArgs) -> Result<(), HarnessError> {
         &a.out.join("run.json"),
         &crate::assembly::record::record(&scenario, a.plant.name(), &outcome, rows),
     )?;
-    eprintln!(
-        "{}: {} steps on the {} plant in {:.3} s ({:.2}× real time); wrote {}{} and run.json",
-        scenario.name,
-        outcome.steps,
-        a.plant.name(),
-        outcome.wall_seconds,
-        scenario.duration / outcome.wall_seconds.max(1e-12),
-        trace_path.display(),
-        if closed_loop { ", control.csv" } else { "" }
-    );
-    if a.plots {
-        let written = crate::plot::plot_dir(&a.out, None)?;
-        eprintln!(
-            "wrote {} plots to {}",
-            written.len(),
-            a.out.join("plots").display()
-        );
-    }
-    Ok(())
+    finish(
+        &a,
+        &scenario.name,
+        (outcome.steps, outcome.wall_seconds, scenario.duration),
+        &trace_path,
+        closed_loop,
+    )
 }
