@@ -222,13 +222,35 @@ pub fn care(
     Ok(p)
 }
 
-/// The LQR gain for ż = Az + Bu with cost ∫ zᵀQz + uᵀRu dt.
+/// PBH margin below which a mode counts as unreachable by B (relative to ‖[A, B]‖).
+pub const STABILISABILITY_TOLERANCE: f64 = 1e-9;
+
+/// The LQR gain for ż = Az + Bu with cost ∫ zᵀQz + uᵀRu dt. A pair with a mode B cannot
+/// reach and that is not strictly stable is refused by a PBH test first: the Riccati
+/// iterations can otherwise return a "solution" in which the unreachable eigenvalue of
+/// A − BK is round-off around zero and merely looks stable (the Ch. 4 rod's spin about
+/// its axis came out as −1.9e-5 ± 1.9e-5i).
 pub fn lqr(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
 ) -> Result<Lqr, DesignError> {
+    check_sizes(a, b, q, r)?;
+    let pbh = super::controllability::pbh_test(a, b, STABILISABILITY_TOLERANCE)?;
+    let scale = a.norm().max(f64::MIN_POSITIVE);
+    let bad: Vec<String> = pbh
+        .eigenvalues
+        .iter()
+        .filter(|e| e.margin <= pbh.tolerance && e.lambda.re >= -STABILISABILITY_TOLERANCE * scale)
+        .map(|e| format!("{:.3e}{:+.3e}i", e.lambda.re, e.lambda.im))
+        .collect();
+    if !bad.is_empty() {
+        return Err(DesignError::NotStabilizable(format!(
+            "the input cannot reach the mode(s) λ = {} of A, which are not stable",
+            bad.join(", ")
+        )));
+    }
     let p = care(a, b, q, r, RiccatiOptions::default())?;
     let r_inv = r
         .clone()
@@ -264,5 +286,25 @@ mod tests {
         let q = DMatrix::identity(2, 2);
         let r = DMatrix::identity(1, 1);
         assert!(care(&a, &b, &q, &r, RiccatiOptions::default()).is_err());
+        assert!(matches!(
+            lqr(&a, &b, &q, &r),
+            Err(DesignError::NotStabilizable(_))
+        ));
+    }
+
+    #[test]
+    fn an_unreachable_marginal_mode_is_refused_and_a_stable_one_accepted() {
+        // A rigid body's spin that no input reaches: λ = 0, neither stable nor reachable.
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let b = DMatrix::from_row_slice(3, 1, &[0.0, 1.0, 0.0]);
+        let q = DMatrix::identity(3, 3);
+        let r = DMatrix::identity(1, 1);
+        let e = lqr(&a, &b, &q, &r).unwrap_err();
+        assert!(e.to_string().contains("cannot reach"), "{e}");
+        // The same mode strictly stable (λ = −1): stabilisable, accepted.
+        let mut a2 = a.clone();
+        a2[(2, 2)] = -1.0;
+        let l = lqr(&a2, &b, &q, &r).unwrap();
+        assert!(crate::gain_design::is_hurwitz(&l.closed_loop));
     }
 }
