@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Matrix3;
 use serde::Deserialize;
-use slung_analytic::{AnalyticOptions, Solver};
+use slung_analytic::AnalyticOptions;
 use slung_controllers::{OpenLoopSchedule, ScheduleSegment};
 use slung_geometry::{exp_so3, Vec3};
 use slung_models::{CableLink, Quadrotor, Rotors, VehicleModel};
@@ -153,11 +153,44 @@ struct PlantSection {
     rapier: RapierOptions,
 }
 
+/// `[plant.analytic]` as written (the same keys for vehicles and assemblies).
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct AnalyticSection {
+pub(crate) struct AnalyticSection {
     substeps: Option<usize>,
     solver: Option<String>,
+}
+
+impl AnalyticSection {
+    /// Writes the given substeps and solver (of the plant's own solver type) into the
+    /// plant's defaults, or says which key is wrong.
+    pub(crate) fn apply<S>(&self, substeps: &mut usize, solver: &mut S) -> Result<(), String>
+    where
+        S: std::str::FromStr,
+        S::Err: std::fmt::Display,
+    {
+        if let Some(s) = self.substeps {
+            if s == 0 {
+                return Err("plant.analytic.substeps must be at least 1".into());
+            }
+            *substeps = s;
+        }
+        if let Some(name) = &self.solver {
+            *solver = name
+                .parse::<S>()
+                .map_err(|e| format!("plant.analytic.solver: {e}"))?;
+        }
+        Ok(())
+    }
+}
+
+/// A scenario's name: the one given, else the file stem.
+pub(crate) fn scenario_name(given: Option<&str>, path: &Path) -> String {
+    given.map(str::to_string).unwrap_or_else(|| {
+        path.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".into())
+    })
 }
 
 /// Options of the rapier engine plant (`[plant.rapier]`).
@@ -268,6 +301,16 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// The same scenario run for `duration` s instead (same grid); `None` unless it is a
+    /// whole number of control steps.
+    pub fn with_duration(&self, duration: f64) -> Option<Self> {
+        let steps = grid_count(duration, self.control_step)?;
+        let mut s = self.clone();
+        s.duration = duration;
+        s.steps = steps;
+        Some(s)
+    }
+
     /// The disturbance as the plants take it.
     pub fn disturbance(&self) -> Disturbance {
         Disturbance::fixed(self.delta_x, self.delta_r)
@@ -313,27 +356,16 @@ impl Scenario {
         };
 
         let mut analytic = AnalyticOptions::default();
-        if let Some(s) = file.plant.analytic.substeps {
-            if s == 0 {
-                return Err(err("plant.analytic.substeps must be at least 1".into()));
-            }
-            analytic.substeps = s;
-        }
-        if let Some(s) = &file.plant.analytic.solver {
-            analytic.solver = s
-                .parse::<Solver>()
-                .map_err(|e| err(format!("plant.analytic.solver: {e}")))?;
-        }
+        file.plant
+            .analytic
+            .apply(&mut analytic.substeps, &mut analytic.solver)
+            .map_err(&err)?;
         let rapier = file.plant.rapier;
         check_rapier(&rapier).map_err(&err)?;
 
         check_crossval(&file.crossval).map_err(&err)?;
 
-        let name = file.name.clone().unwrap_or_else(|| {
-            path.file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "scenario".into())
-        });
+        let name = scenario_name(file.name.as_deref(), path);
         Ok(Self {
             path: path.to_path_buf(),
             name,

@@ -6,14 +6,14 @@
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
-use slung_analytic::assembly::{AssemblyOptions, AssemblySolver};
+use slung_analytic::assembly::AssemblyOptions;
 use slung_geometry::{exp_so3, Mat3, Vec3};
 use slung_models::PayloadAssembly;
 use slung_plant::{AssemblyDisturbance, AssemblyState, Input, LinkState};
 
 use crate::scenario::{
-    check_crossval, check_rapier, time_grid, CrossvalOptions, RapierOptions,
-    INITIAL_STATE_TOLERANCE,
+    check_crossval, check_rapier, scenario_name, time_grid, AnalyticSection, CrossvalOptions,
+    RapierOptions, INITIAL_STATE_TOLERANCE,
 };
 pub(crate) use crate::scenario::{finite, grid_count};
 use crate::HarnessError;
@@ -152,13 +152,6 @@ struct PlantSection {
     rapier: RapierOptions,
 }
 
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct AnalyticSection {
-    substeps: Option<usize>,
-    solver: Option<String>,
-}
-
 // ---------------------------------------------------------------------------------
 // The scenario as resolved.
 
@@ -252,26 +245,15 @@ impl AssemblyScenario {
         };
 
         let mut analytic = AssemblyOptions::default();
-        if let Some(s) = file.plant.analytic.substeps {
-            if s == 0 {
-                return Err(err("plant.analytic.substeps must be at least 1".into()));
-            }
-            analytic.substeps = s;
-        }
-        if let Some(s) = &file.plant.analytic.solver {
-            analytic.solver = s
-                .parse::<AssemblySolver>()
-                .map_err(|e| err(format!("plant.analytic.solver: {e}")))?;
-        }
+        file.plant
+            .analytic
+            .apply(&mut analytic.substeps, &mut analytic.solver)
+            .map_err(&err)?;
         let rapier = file.plant.rapier;
         check_rapier(&rapier).map_err(&err)?;
         check_crossval(&file.crossval).map_err(&err)?;
 
-        let name = file.name.clone().unwrap_or_else(|| {
-            path.file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "scenario".into())
-        });
+        let name = scenario_name(file.name.as_deref(), path);
         Ok(Self {
             path: path.to_path_buf(),
             name,

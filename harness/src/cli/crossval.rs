@@ -14,7 +14,7 @@ use slung_plant::PlantError;
 use crate::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::crossval::hover_swing::hover_and_swing;
 use crate::crossval::{
-    run_study, study, write_report, AssemblySubject, Sample, Study, StudyOptions,
+    study, write_report, AssemblySubject, Sample, Study, StudyOptions, VehicleSubject,
 };
 use crate::plants::{self, engine_equivalent_model, PlantKind};
 use crate::scenario::{CrossvalOptions, Scenario};
@@ -111,6 +111,15 @@ pub fn options_for(
     Ok(opts)
 }
 
+/// Where to stop the runs of a study with a given `horizon`: the first output sample at
+/// or after it, when that is before the scenario's end. Nothing beyond the horizon is
+/// compared, and the Ch. 4 engine costs milliseconds per step; the outcomes of a cut
+/// run are then reported, not judged.
+fn cut_at(duration: f64, output_step: f64, horizon: Option<f64>) -> Option<f64> {
+    let h = horizon.filter(|h| *h < duration)?;
+    Some(((h / output_step).ceil() * output_step).min(duration))
+}
+
 /// Cross-validates one scenario file (a vehicle or an assembly), writing its report to
 /// `out`.
 pub fn crossval_file(
@@ -123,19 +132,29 @@ pub fn crossval_file(
     let in_file = |e: HarnessError| HarnessError::Other(format!("{}: {e}", path.display()));
     let study = match scenario_kind(path)? {
         ScenarioKind::Vehicle => {
-            let scenario = Scenario::load(path)?;
-            let opts = options_for(&scenario.crossval, ladder, long, horizon)?;
-            run_study(&scenario, &opts, &reference_samples, &engine_plant).map_err(in_file)?
+            let full = Scenario::load(path)?;
+            let opts = options_for(&full.crossval, ladder, long, horizon)?;
+            let output_step = full.control_step * full.output_every as f64;
+            let cut = cut_at(full.duration, output_step, opts.horizon)
+                .and_then(|d| full.with_duration(d));
+            let truncated = cut.is_some();
+            let scenario = cut.unwrap_or(full);
+            study(
+                &VehicleSubject {
+                    scenario: &scenario,
+                    reference: &reference_samples,
+                    engine: &engine_plant,
+                    truncated,
+                },
+                &opts,
+            )
+            .map_err(in_file)?
         }
         ScenarioKind::Assembly => {
             let full = AssemblyScenario::load(path)?;
             let opts = options_for(&full.crossval, ladder, long, horizon)?;
-            // Simulate only to a given horizon: the Ch. 4 engine costs milliseconds per
-            // step. The outcomes of the cut run are reported, not judged.
-            let cut = opts.horizon.filter(|h| *h < full.duration).and_then(|h| {
-                let dt = full.output_step();
-                full.with_duration(((h / dt).ceil() * dt).min(full.duration))
-            });
+            let cut = cut_at(full.duration, full.output_step(), opts.horizon)
+                .and_then(|d| full.with_duration(d));
             let truncated = cut.is_some();
             let scenario = cut.unwrap_or(full);
             study(

@@ -221,6 +221,8 @@ pub struct VehicleSubject<'a> {
     pub reference: &'a dyn Fn(&Scenario) -> Result<Vec<Sample>, PlantError>,
     /// The engine plant at a substep count.
     pub engine: EngineBuilder<'a>,
+    /// True when `scenario` was cut short of its file's duration (at the horizon).
+    pub truncated: bool,
 }
 
 impl Subject for VehicleSubject<'_> {
@@ -252,6 +254,9 @@ impl Subject for VehicleSubject<'_> {
     fn control_columns(&self) -> Option<Vec<String>> {
         instrumented_controller_for(self.scenario).map(|c| c.columns())
     }
+    fn truncated(&self) -> bool {
+        self.truncated
+    }
 }
 
 /// Runs the study of a vehicle scenario (see [`VehicleSubject`]).
@@ -266,6 +271,7 @@ pub fn run_study(
             scenario,
             reference,
             engine,
+            truncated: false,
         },
         options,
     )
