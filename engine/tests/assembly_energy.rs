@@ -3,10 +3,11 @@
 //! order, DESIGN.md §4). A joint damping left on, a force applied twice or a missing
 //! gravity term would show as a drift that does not shrink with h.
 
+mod assembly_common;
+
 use slung_engine::{EngineOptions, RapierAssemblyPlant};
 use slung_geometry::{exp_so3, project_tangent, Vec3};
-use slung_models::generator::{AssemblySpec, LinkSpec, PayloadShape, PayloadSpec};
-use slung_models::thesis_ch4::{ch4_box, ch4_quadrotor, ch4_rod};
+use slung_models::thesis_ch4::{ch4_box, ch4_rod};
 use slung_models::PayloadAssembly;
 use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input, LinkState};
 
@@ -14,42 +15,7 @@ const DT: f64 = 1e-3;
 
 /// Three vehicles on cables of 2, 3 and 1 links of a tilted plate.
 fn three() -> PayloadAssembly {
-    AssemblySpec::new(
-        "three",
-        PayloadSpec::solid(
-            "plate",
-            0.6,
-            PayloadShape::Box {
-                b1: 0.9,
-                b2: 0.8,
-                b3: 0.1,
-            },
-        ),
-    )
-    .with_carrier(
-        ch4_quadrotor(),
-        vec![
-            LinkSpec::point_mass(0.02, 0.3),
-            LinkSpec::point_mass(0.03, 0.2),
-        ],
-        Vec3::new(0.4, 0.05, -0.05),
-    )
-    .with_carrier(
-        ch4_quadrotor(),
-        vec![
-            LinkSpec::point_mass(0.01, 0.1),
-            LinkSpec::point_mass(0.015, 0.25),
-            LinkSpec::point_mass(0.02, 0.15),
-        ],
-        Vec3::new(-0.2, 0.3, -0.05),
-    )
-    .with_carrier(
-        ch4_quadrotor(),
-        vec![LinkSpec::point_mass(0.05, 0.6)],
-        Vec3::new(-0.1, -0.35, -0.05),
-    )
-    .build()
-    .unwrap()
+    assembly_common::asymmetric()
 }
 
 /// Curved cables, a tilted payload and tilted vehicles, everything moving.

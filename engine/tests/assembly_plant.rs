@@ -1,6 +1,8 @@
 //! The rapier assembly plant (thesis Ch. 4) on cases with answers computable by hand.
 //! Each test is named after the mistake it would catch.
 
+mod assembly_common;
+
 use nalgebra::{DMatrix, DVector};
 use slung_engine::{engine_equivalent_assembly, EngineOptions, RapierAssemblyPlant};
 use slung_geometry::{exp_so3, project_tangent, Mat3, Vec3};
@@ -67,48 +69,6 @@ fn thrusts(f: &[f64]) -> Vec<Input> {
         .collect()
 }
 
-/// Three vehicles at asymmetric points of a plate, cables of 2, 3 and 1 links of unequal
-/// masses and lengths: an error in the sign of ρ₂ (b₂ right vs URDF y left) or in where a
-/// link's mass sits unbalances it.
-fn asymmetric() -> PayloadAssembly {
-    AssemblySpec::new(
-        "asymmetric",
-        PayloadSpec::solid(
-            "plate",
-            0.6,
-            PayloadShape::Box {
-                b1: 0.9,
-                b2: 0.8,
-                b3: 0.1,
-            },
-        ),
-    )
-    .with_carrier(
-        ch4_quadrotor(),
-        vec![
-            LinkSpec::point_mass(0.02, 0.3),
-            LinkSpec::point_mass(0.03, 0.2),
-        ],
-        Vec3::new(0.4, 0.05, -0.05),
-    )
-    .with_carrier(
-        ch4_quadrotor(),
-        vec![
-            LinkSpec::point_mass(0.01, 0.1),
-            LinkSpec::point_mass(0.015, 0.25),
-            LinkSpec::point_mass(0.02, 0.15),
-        ],
-        Vec3::new(-0.2, 0.3, -0.05),
-    )
-    .with_carrier(
-        ch4_quadrotor(),
-        vec![LinkSpec::point_mass(0.05, 0.6)],
-        Vec3::new(-0.1, -0.35, -0.05),
-    )
-    .build()
-    .unwrap()
-}
-
 /// Largest distance of the payload, the link directions and the vehicle attitudes from
 /// `s0`, and the largest speed.
 fn distance_from(s: &AssemblyState, s0: &AssemblyState) -> (f64, f64) {
@@ -129,7 +89,12 @@ fn distance_from(s: &AssemblyState, s0: &AssemblyState) -> (f64, f64) {
 
 #[test]
 fn static_hover_thrusts_hold_every_assembly_at_rest_so_attachments_and_masses_are_in_place() {
-    for model in [ch4_box(), ch4_box_heavy(), ch4_rod(), asymmetric()] {
+    for model in [
+        ch4_box(),
+        ch4_box_heavy(),
+        ch4_rod(),
+        assembly_common::asymmetric(),
+    ] {
         let s0 = AssemblyState::hanging(&model, Vec3::new(1.0, 4.8, 0.0));
         let f = static_thrusts(&model);
         if model.name == "ch4-box" {
@@ -444,7 +409,7 @@ fn a_disturbance_moment_is_added_to_the_input_moment_of_its_vehicle() {
 fn a_disturbance_force_acts_on_its_own_vehicle_like_thrust() {
     // The asymmetric assembly at rest with vehicle 2's thrust replaced by the same force
     // as a disturbance on vehicle 2 stays at rest; put on vehicle 1 instead, it does not.
-    let model = asymmetric();
+    let model = assembly_common::asymmetric();
     let s0 = AssemblyState::hanging(&model, Vec3::zeros());
     let f = static_thrusts(&model);
     let mut u = thrusts(&f);
