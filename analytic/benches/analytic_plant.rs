@@ -66,7 +66,7 @@ fn one_step(c: &mut Criterion) {
             g.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
                 b.iter_batched_ref(
                     || p.clone(),
-                    |p| p.step(&u, 1e-3).expect("step"),
+                    |p| p.step(&[u], 1e-3).expect("step"),
                     BatchSize::SmallInput,
                 )
             });
@@ -84,7 +84,7 @@ fn ten_seconds(c: &mut Criterion) {
             b.iter(|| {
                 let mut p = plant(n, Solver::Recursive);
                 for _ in 0..10_000 {
-                    p.step(&u, 1e-3).expect("step");
+                    p.step(&[u], 1e-3).expect("step");
                 }
                 p.state_ref().body.x
             })

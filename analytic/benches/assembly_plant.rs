@@ -9,7 +9,7 @@ use nalgebra::Matrix3;
 use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions, AssemblySolver};
 use slung_geometry::{project_tangent, Vec3};
 use slung_models::{CableLink, Carrier, Payload, PayloadAssembly, Quadrotor, GRAVITY};
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant};
 
 /// The §4.5 quadrotor: 0.755 kg, J = diag[0.557, 0.557, 1.05]·1e-2 kg m².
 fn quadrotor(name: &str) -> Quadrotor {

@@ -1,8 +1,10 @@
 //! The analytic plant: the vector field of [`VectorField`] integrated by [`LieRk4`].
 
 use slung_geometry::{orthogonality_error, unit_norm_error};
-use slung_models::VehicleModel;
-use slung_plant::{Disturbance, Input, Plant, PlantError, Regressor, State};
+use slung_models::{System, VehicleModel};
+use slung_plant::{
+    check_step, Disturbance, Input, Plant, PlantError, Regressor, State, SystemState,
+};
 
 use crate::{mechanical_energy, LieRk4, VectorField};
 
@@ -54,6 +56,8 @@ const INITIAL_STATE_TOLERANCE: f64 = 1e-9;
 /// (n ≥ 1 links: Ch. 3, Prop. 3.1).
 #[derive(Clone, Debug)]
 pub struct AnalyticPlant {
+    /// The model as the plant interface reports it (the field keeps its own copy).
+    system: System,
     field: VectorField,
     integrator: LieRk4,
     state: State,
@@ -98,6 +102,7 @@ impl AnalyticPlant {
             }
         }
         Ok(Self {
+            system: System::Vehicle(model.clone()),
             integrator: LieRk4::new(&initial),
             field: VectorField::new(model, disturbance, options.solver),
             state: initial,
@@ -118,6 +123,11 @@ impl AnalyticPlant {
     /// The state without copying it.
     pub fn state_ref(&self) -> &State {
         &self.state
+    }
+
+    /// The current state in the Ch. 2–3 coordinates (a copy).
+    pub fn vehicle_state(&self) -> State {
+        self.state.clone()
     }
 
     /// The vector field (for linearisations and tests).
@@ -146,30 +156,24 @@ impl Plant for AnalyticPlant {
         "analytic"
     }
 
-    fn model(&self) -> &VehicleModel {
-        self.field.model()
+    fn model(&self) -> &System {
+        &self.system
     }
 
-    fn state(&self) -> State {
-        self.state.clone()
+    fn state(&self) -> SystemState {
+        SystemState::Vehicle(self.state.clone())
     }
 
-    fn read_state(&self, out: &mut State) {
-        out.clone_from(&self.state);
-    }
-
-    fn step(&mut self, input: &Input, dt: f64) -> Result<(), PlantError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(PlantError::Input(format!(
-                "step size must be finite and positive, got {dt}"
-            )));
+    fn read_state(&self, out: &mut SystemState) {
+        match out {
+            SystemState::Vehicle(s) => s.clone_from(&self.state),
+            other => *other = SystemState::Vehicle(self.state.clone()),
         }
-        if !input.is_finite() {
-            return Err(PlantError::Input(format!(
-                "input at t = {} s is not finite: f = {}, M = {:?}",
-                self.state.t, input.f, input.moment
-            )));
-        }
+    }
+
+    fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
+        check_step(&self.system, self.state.t, inputs, dt)?;
+        let input = &inputs[0];
         let t0 = self.state.t;
         let h = dt / self.options.substeps as f64;
         for _ in 0..self.options.substeps {

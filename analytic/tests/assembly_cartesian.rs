@@ -48,7 +48,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Quaternion, Rotation3, UnitQuaternion}
 use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions};
 use slung_geometry::{hat, Vec3};
 use slung_models::{PayloadAssembly, GRAVITY};
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant};
 
 /// The Cartesian model. State: points (positions, then velocities), payload x₀, v₀,
 /// quaternion, Ω₀, then per vehicle quaternion and Ωᵢ.

@@ -10,7 +10,7 @@ use slung_analytic::assembly::{
 };
 use slung_geometry::Vec3;
 use slung_models::GRAVITY;
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input, PlantError};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant, PlantError};
 
 fn hover(n: usize) -> Vec<Input> {
     vec![
@@ -89,13 +89,13 @@ fn bad_step_size() {
 fn divergence_is_an_error_and_leaves_the_state() {
     let mut p = plant();
     p.step(&hover(4), 1e-3).unwrap();
-    let before = p.state();
+    let before = p.assembly_state();
     let work = p.work();
     let mut u = hover(4);
     u[0].f = 1e300;
     let e = p.step(&u, 1.0).unwrap_err();
     assert!(matches!(e, PlantError::Diverged { .. }), "{e}");
-    assert_eq!(p.state(), before);
+    assert_eq!(p.assembly_state(), before);
     assert_eq!(p.work(), work);
     // And the plant can go on.
     p.step(&hover(4), 1e-3).unwrap();

@@ -18,7 +18,7 @@ use nalgebra::{Matrix3, Vector3};
 use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions, AssemblySolver};
 use slung_geometry::Vec3;
 use slung_models::{PayloadAssembly, GRAVITY};
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant};
 
 /// fᵢ of the static thrust distribution (least-norm payload shares).
 fn static_thrusts(m: &PayloadAssembly) -> Vec<f64> {

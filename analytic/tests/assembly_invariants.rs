@@ -26,7 +26,7 @@ use slung_analytic::assembly::{
 };
 use slung_geometry::{exp_so3, orthogonality_error, project_tangent, unit_norm_error, Vec3};
 use slung_models::{PayloadAssembly, GRAVITY};
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant};
 
 fn swing_inputs(model: &PayloadAssembly) -> Vec<Input> {
     let share = model.payload.mass * GRAVITY / model.carriers.len() as f64;
@@ -192,7 +192,7 @@ fn final_state(model: &PayloadAssembly, solver: AssemblySolver, h: f64) -> Assem
     for _ in 0..(1.0 / h).round() as usize {
         plant.step(&inputs, h).unwrap();
     }
-    plant.state()
+    plant.assembly_state()
 }
 
 #[test]

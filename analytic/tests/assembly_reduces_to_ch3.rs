@@ -27,8 +27,7 @@ use slung_analytic::{AnalyticOptions, AnalyticPlant, Solver, VectorField};
 use slung_geometry::Vec3;
 use slung_models::{Carrier, Payload, PayloadAssembly, VehicleModel};
 use slung_plant::{
-    AssemblyDisturbance, AssemblyPlant, AssemblyState, Disturbance, Input, LinkState, Plant,
-    RigidBodyState, State,
+    AssemblyDisturbance, AssemblyState, Disturbance, Input, LinkState, Plant, RigidBodyState, State,
 };
 
 fn one_vehicle() -> PayloadAssembly {
@@ -175,7 +174,7 @@ fn trajectory_gap(h: f64) -> (f64, f64) {
     let (mut rot, mut pos) = (0.0f64, 0.0f64);
     for _ in 0..(1.0 / h).round() as usize {
         p4.step(&[input], h).unwrap();
-        p3.step(&input, h).unwrap();
+        p3.step(&[input], h).unwrap();
         let s4 = p4.state_ref();
         let s3 = p3.state_ref();
         let c = &s4.carriers[0];

@@ -322,7 +322,7 @@ fn compare(j: f64, h_plant: f64, h_cart: f64) -> Comparison {
         cart_final: vec![],
     };
     for _ in 0..steps {
-        plant.step(&u, h_plant).unwrap();
+        plant.step(&[u], h_plant).unwrap();
         for _ in 0..sub {
             cart.step(&mut y, &u, h_cart);
         }

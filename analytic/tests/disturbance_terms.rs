@@ -66,7 +66,7 @@ fn fixed_delta_x_gives_a_bare_level_quadrotor_exactly_uniform_acceleration() {
     let h = 1e-3;
     let (mut ex, mut ev) = (0.0f64, 0.0f64);
     for k in 1..=1000 {
-        plant.step(&input, h).unwrap();
+        plant.step(&[input], h).unwrap();
         let t = k as f64 * h;
         let s = plant.state_ref();
         let x = x0 + v0 * t + a * (0.5 * t * t);
@@ -151,8 +151,8 @@ fn fixed_delta_r_gives_the_euler_equation_rate_in_the_body_frame() {
         moment: moment + dr,
     };
     for _ in 0..500 {
-        with_dr.step(&input, 1e-3).unwrap();
-        with_m.step(&summed, 1e-3).unwrap();
+        with_dr.step(&[input], 1e-3).unwrap();
+        with_m.step(&[summed], 1e-3).unwrap();
     }
     let (a, b) = (with_dr.state_ref(), with_m.state_ref());
     let gaps = (

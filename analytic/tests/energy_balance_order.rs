@@ -84,7 +84,7 @@ fn residual(disturbance: &Disturbance, h: f64, t_end: f64) -> (f64, f64) {
     let e0 = plant.energy();
     let steps = (t_end / h).round() as usize;
     for _ in 0..steps {
-        plant.step(&input, h).unwrap();
+        plant.step(&[input], h).unwrap();
     }
     (plant.energy() - e0 - plant.work(), plant.work())
 }

@@ -36,7 +36,7 @@ fn rest_drift(model: VehicleModel, solver: Solver) -> (f64, f64) {
     .unwrap();
     let (mut dx, mut dv) = (0.0f64, 0.0f64);
     for _ in 0..10_000 {
-        plant.step(&input, 1e-3).unwrap();
+        plant.step(&[input], 1e-3).unwrap();
         let s = plant.state_ref();
         let mut p = vec![s.body.x];
         p.extend(s.link_positions(&model));

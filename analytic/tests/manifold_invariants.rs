@@ -80,7 +80,7 @@ fn state_stays_on_so3_and_s2_to_round_off_through_a_ten_second_violent_swing() {
     let mut max_link_rate = 0.0f64;
     let mut max_body_rate = 0.0f64;
     for _ in 0..10_000 {
-        plant.step(&input, dt).unwrap();
+        plant.step(&[input], dt).unwrap();
         let s = plant.state_ref();
         assert!(s.body.r.determinant() > 0.0, "det R ≤ 0 at t = {}", s.t);
         worst_r = worst_r.max(orthogonality_error(&s.body.r));

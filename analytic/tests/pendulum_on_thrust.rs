@@ -103,7 +103,7 @@ fn run(h: f64, t_end: f64) -> Deviations {
     };
     let steps = (t_end / h).round() as usize;
     for k in 1..=steps {
-        plant.step(&input, h).unwrap();
+        plant.step(&[input], h).unwrap();
         let s = plant.state_ref();
         let t = k as f64 * h;
         let exact = xc0 + vc0 * t + a_c * (0.5 * t * t);

@@ -53,7 +53,7 @@ fn drift(h: f64) -> (f64, f64, f64) {
     };
     let (mut dpi, mut dk, mut swing) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..(10.0 / h).round() as usize {
-        plant.step(&input, h).unwrap();
+        plant.step(&[input], h).unwrap();
         let s = plant.state_ref();
         dpi = dpi.max((pi(s) - pi0).norm() / pi0.norm());
         dk = dk.max((ke(s) - k0).abs() / k0);

@@ -77,9 +77,9 @@ fn run(solver: Solver, h: f64) -> State {
     .unwrap();
     let steps = (1.0 / h).round() as usize;
     for _ in 0..steps {
-        plant.step(&input, h).unwrap();
+        plant.step(&[input], h).unwrap();
     }
-    plant.state()
+    plant.vehicle_state()
 }
 
 fn observed_order(solver: Solver) {

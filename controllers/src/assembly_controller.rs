@@ -1,5 +1,5 @@
 //! The Ch. 4 controller of Prop. 4.3 for n quadrotors on flexible cables carrying one
-//! rigid payload, as an [`AssemblyControlLaw`].
+//! rigid payload, as an [`ControlLaw`].
 //!
 //! With (𝐱, 𝐱̇) the coordinates of [`AssemblyLinearization::coordinates`] about x₀d:
 //!
@@ -33,14 +33,13 @@ use slung_models::PayloadAssembly;
 use slung_plant::{AssemblyState, Input};
 
 use crate::assembly_gains::{AssemblyDesign, AssemblyGains, AssemblyIntegral, AssemblyLqrScales};
-use crate::assembly_law::{
-    AssemblyControlLaw, AssemblyDiagnostics, AssemblyLawOutput, VehicleDiagnostics,
-};
 use crate::assembly_linearization::{AssemblyLinearization, PayloadFreeAxis};
 use crate::attitude::{attitude_moment, AttitudeGains, Feedforward};
 use crate::attitude_command::{attitude_from_thrust, Jet};
 use crate::geometric::heading_jet;
+use crate::law::{ControlLaw, LawOutput};
 use crate::reference::{FixedHeading, HeadingReference};
+use crate::{AssemblyDiagnostics, VehicleDiagnostics};
 use crate::{ControlError, Gain};
 
 /// The per-vehicle attitude loop (the same gains for every vehicle, as eq. `Mi` prints).
@@ -246,9 +245,11 @@ fn sat(v: f64, s: f64) -> f64 {
     v.clamp(-s, s)
 }
 
-impl AssemblyControlLaw for PayloadAssemblyController {
+impl ControlLaw for PayloadAssemblyController {
     type Own = AssemblyControllerState;
     type Rate = AssemblyControllerState;
+    type Diagnostics = AssemblyDiagnostics;
+    type Measured = AssemblyState;
 
     fn name(&self) -> &str {
         &self.name
@@ -266,7 +267,7 @@ impl AssemblyControlLaw for PayloadAssemblyController {
         &self,
         own: &AssemblyControllerState,
         measured: &AssemblyState,
-    ) -> Result<AssemblyLawOutput<AssemblyControllerState>, ControlError> {
+    ) -> Result<LawOutput<AssemblyControllerState, AssemblyDiagnostics>, ControlError> {
         let t = measured.t;
         let n = self.lin.vehicles();
         let d = self.lin.dim();
@@ -421,7 +422,7 @@ impl AssemblyControlLaw for PayloadAssemblyController {
                 e_omega += l.omega.norm();
             }
         }
-        Ok(AssemblyLawOutput {
+        Ok(LawOutput {
             inputs,
             rate: AssemblyControllerState {
                 e_u: e_dot,

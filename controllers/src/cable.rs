@@ -40,9 +40,10 @@ use crate::attitude_command::{attitude_from_thrust, Jet};
 use crate::cable_gains::{block_gain, CableGains, LinkBlock, LqrWeights};
 use crate::gain_design::{is_hurwitz, lyapunov, spectral_abscissa, DesignError};
 use crate::geometric::heading_jet;
-use crate::law::{ControlLaw, Diagnostics, LawOutput};
+use crate::law::{ControlLaw, LawOutput};
 use crate::linearization::CableLinearization;
 use crate::reference::{FixedHeading, HeadingReference};
+use crate::Diagnostics;
 use crate::{ControlError, Gain};
 
 /// The attitude loop of eq. `Mi` with the integral of eq. `integralterm`.
@@ -411,6 +412,8 @@ impl FlexibleCableController {
 impl ControlLaw for FlexibleCableController {
     type Own = CableState;
     type Rate = CableState;
+    type Diagnostics = Diagnostics;
+    type Measured = State;
 
     fn name(&self) -> &str {
         &self.name
@@ -428,7 +431,7 @@ impl ControlLaw for FlexibleCableController {
         &self,
         own: &CableState,
         measured: &State,
-    ) -> Result<LawOutput<CableState>, ControlError> {
+    ) -> Result<LawOutput<CableState, Diagnostics>, ControlError> {
         let t = measured.t;
         if measured.links.len() != self.lin.n {
             return Err(self.fail(
@@ -548,10 +551,10 @@ impl ControlLaw for FlexibleCableController {
             Vec3::zeros()
         };
         Ok(LawOutput {
-            input: Input {
+            inputs: vec![Input {
                 f,
                 moment: att.moment,
-            },
+            }],
             rate: CableState {
                 e_x: e_dot,
                 e_i: e_i_dot,

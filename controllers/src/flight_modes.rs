@@ -14,11 +14,11 @@ use std::sync::Arc;
 use slung_geometry::Vec3;
 use slung_plant::State;
 
-use crate::law::Diagnostics;
 use crate::reference::{
     AttitudeReference, ConstantRateRotation, FixedHeading, HeadingReference, Hover,
     PositionReference,
 };
+use crate::Diagnostics;
 
 /// How the thrust magnitude is chosen in attitude mode, which the attitude controller
 /// itself leaves free (§2.2: "asymptotic tracking of the quadrotor attitude does not

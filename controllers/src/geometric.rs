@@ -15,11 +15,12 @@ use slung_plant::{Input, Regressor, State};
 use crate::attitude::{attitude_moment, AttitudeGains, Feedforward};
 use crate::attitude_command::{attitude_from_thrust, AttitudeCommand, Jet};
 use crate::flight_modes::{FlightMode, FlightPlan, ThrustPolicy};
-use crate::law::{ControlLaw, Diagnostics, LawOutput};
+use crate::law::{ControlLaw, LawOutput};
 use crate::position::{
     project_onto_ball, translational_command, AdaptiveLawX, PositionGains, TranslationalCommand,
 };
 use crate::reference::HeadingSample;
+use crate::Diagnostics;
 use crate::{ControlError, Gain};
 
 /// The adaptive parts of Ch. 2: γ_x, c₁, B_θ for θ_x (eq. `adaptivelawx`) and γ_R, c₂ for
@@ -175,7 +176,7 @@ impl GeometricController {
         state: &State,
         wx: &DMatrix<f64>,
         wr: &DMatrix<f64>,
-    ) -> Result<LawOutput<GeometricRate>, ControlError> {
+    ) -> Result<LawOutput<GeometricRate, Diagnostics>, ControlError> {
         let body = &state.body;
         let t = state.t;
         let adaptive_x = self.adaptive.as_ref().map(|a| &a.x);
@@ -237,10 +238,10 @@ impl GeometricController {
             _ => DVector::zeros(self.params_x),
         };
         Ok(LawOutput {
-            input: Input {
+            inputs: vec![Input {
                 f,
                 moment: att.moment,
-            },
+            }],
             rate: GeometricRate {
                 theta_x: theta_x_rate,
                 theta_r: theta_r_rate,
@@ -271,6 +272,8 @@ pub(crate) fn heading_jet(h: &HeadingSample) -> Jet {
 impl ControlLaw for GeometricController {
     type Own = GeometricState;
     type Rate = GeometricRate;
+    type Diagnostics = Diagnostics;
+    type Measured = State;
 
     fn name(&self) -> &str {
         &self.name
@@ -288,7 +291,7 @@ impl ControlLaw for GeometricController {
         &self,
         own: &GeometricState,
         measured: &State,
-    ) -> Result<LawOutput<GeometricRate>, ControlError> {
+    ) -> Result<LawOutput<GeometricRate, Diagnostics>, ControlError> {
         let (wx, wr) = self.regressors(measured)?;
         let phases = self.plan.phases();
         let mut phase = own.phase.min(phases.len() - 1);

@@ -2,72 +2,69 @@
 //!
 //! A [`ControlLaw`] is a pure map
 //!
-//! (parameters, own state ζ, measured state, t) ↦ (f, M, ζ̇, diagnostics),
+//! (parameters, own state ζ, measured state, t) ↦ (one (fᵢ, Mᵢ) per vehicle, ζ̇, diagnostics),
 //!
 //! where ζ is the controller's own state (adaptive estimates θ̄, integral terms e_I, e_𝐱,
-//! the active flight mode). [`Integrated`] implements [`Controller`] on top of it: at the
-//! start of each control step [t_k, t_k + dt) it evaluates the law at the measured state,
-//! holds the resulting input over the step (the plant's zero-order hold), and advances ζ
-//! over the *same* step by the explicit Euler rule ζ_{k+1} = ζ_k + dt ζ̇(t_k) (then the law
-//! may project ζ back onto its admissible set, e.g. ‖θ̄_x‖ ≤ B_θ). The integral terms are
-//! therefore left Riemann sums of their integrands on the control grid: exactly what a
-//! sampled-data implementation computes, first-order accurate in dt, and consistent with
-//! the held input (both use only the state measured at t_k).
+//! the active flight mode). [`Integrated`] implements [`Controller`] on top of it for
+//! every kind of system: at the start of each control step [t_k, t_k + dt) it evaluates
+//! the law at the measured state, holds the resulting inputs over the step (the plant's
+//! zero-order hold), and advances ζ over the *same* step by the explicit Euler rule
+//! ζ_{k+1} = ζ_k + dt ζ̇(t_k) (then the law may project ζ back onto its admissible set,
+//! e.g. ‖θ̄_x‖ ≤ B_θ). The integral terms are therefore left Riemann sums of their
+//! integrands on the control grid: exactly what a sampled-data implementation computes,
+//! first-order accurate in dt, and consistent with the held input (both use only the
+//! state measured at t_k).
 //!
-//! When the model has rotors, the wrapper saturates each rotor (see [`RotorMixer`]) so the
-//! plant receives the (f, M) the rotors can produce; the law's own state is advanced with
-//! the rates it computed (which do not depend on the input).
+//! When a vehicle has rotors, the wrapper can saturate each of its rotors (see
+//! [`RotorMixer`]) so the plant receives the (f, M) the rotors can produce; the law's
+//! own state is advanced with the rates it computed (which do not depend on the input).
+//!
+//! A law reads the coordinates of its kind of system ([`Measured`]): the Ch. 2–3 laws a
+//! [`State`], the Ch. 4 law an [`AssemblyState`].
 
 use std::fmt::Debug;
 
-use slung_geometry::{AttitudeError, Mat3, Vec3};
-use slung_plant::{Input, State};
+use slung_models::System;
+use slung_plant::{AssemblyState, Input, State, SystemState};
 
 use crate::{ControlError, Controller, RotorMixer};
 
-/// What a law reports besides its input, for traces and tests.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Diagnostics {
-    /// Index of the active flight mode (0 for single-mode laws).
-    pub mode: usize,
-    /// Ψ, e_R, e_Ω against the commanded attitude.
-    pub attitude: AttitudeError,
-    /// R_c (or R_d in attitude mode).
-    pub r_c: Mat3,
-    /// Ω_c, rad/s.
-    pub omega_c: Vec3,
-    /// Ω̇_c, rad/s².
-    pub omega_c_dot: Vec3,
-    /// e_x = x − x_d, m, when a position reference is active.
-    pub e_x: Option<Vec3>,
-    /// e_v = v − ẋ_d, m/s, when a position reference is active.
-    pub e_v: Option<Vec3>,
+/// The coordinates a law reads, taken out of the one [`SystemState`].
+pub trait Measured {
+    /// These coordinates of `state`, `None` when it is of the other kind.
+    fn from_system(state: &SystemState) -> Option<&Self>;
+    /// t, s.
+    fn time(&self) -> f64;
 }
 
-impl Diagnostics {
-    /// Diagnostics with only the attitude part.
-    pub fn attitude_only(mode: usize, attitude: AttitudeError, r_c: Mat3) -> Self {
-        Self {
-            mode,
-            attitude,
-            r_c,
-            omega_c: Vec3::zeros(),
-            omega_c_dot: Vec3::zeros(),
-            e_x: None,
-            e_v: None,
-        }
+impl Measured for State {
+    fn from_system(state: &SystemState) -> Option<&Self> {
+        state.as_vehicle()
+    }
+    fn time(&self) -> f64 {
+        self.t
+    }
+}
+
+impl Measured for AssemblyState {
+    fn from_system(state: &SystemState) -> Option<&Self> {
+        state.as_assembly()
+    }
+    fn time(&self) -> f64 {
+        self.t
     }
 }
 
 /// One evaluation of a law.
 #[derive(Clone, Debug)]
-pub struct LawOutput<R> {
-    /// The commanded (f, M), before any rotor saturation.
-    pub input: Input,
+pub struct LawOutput<R, D> {
+    /// The commanded (fᵢ, Mᵢ), one per vehicle in model order, before any rotor
+    /// saturation.
+    pub inputs: Vec<Input>,
     /// ζ̇ (and any discrete update, such as the next flight mode).
     pub rate: R,
     /// Errors and commands.
-    pub diagnostics: Diagnostics,
+    pub diagnostics: D,
 }
 
 /// A controller as a pure function of its parameters (`self`), its own state, and the
@@ -77,6 +74,10 @@ pub trait ControlLaw {
     type Own: Clone + Debug;
     /// Its rate ζ̇ (with any discrete update).
     type Rate: Clone + Debug;
+    /// What it reports besides the inputs.
+    type Diagnostics: Clone + Debug;
+    /// The coordinates it reads.
+    type Measured: Measured + ?Sized;
 
     /// A short name for reports.
     fn name(&self) -> &str;
@@ -84,30 +85,30 @@ pub trait ControlLaw {
     /// ζ(0).
     fn initial_state(&self) -> Self::Own;
 
-    /// (f, M), ζ̇ and diagnostics at the measured state. Pure: no side effects.
+    /// The inputs, ζ̇ and diagnostics at the measured state. Pure: no side effects.
     fn evaluate(
         &self,
         own: &Self::Own,
-        measured: &State,
-    ) -> Result<LawOutput<Self::Rate>, ControlError>;
+        measured: &Self::Measured,
+    ) -> Result<LawOutput<Self::Rate, Self::Diagnostics>, ControlError>;
 
     /// ζ advanced by `dt` with the rate `rate` (explicit Euler plus any projection).
     fn advance(&self, own: &Self::Own, rate: &Self::Rate, dt: f64) -> Self::Own;
 }
 
-/// What the wrapper did on the last step.
+/// What the wrapper did on the last step, per vehicle.
 #[derive(Clone, Debug)]
-pub struct StepRecord {
-    /// The input the law commanded.
-    pub commanded: Input,
-    /// The input handed to the plant (after rotor saturation, if any).
-    pub applied: Input,
-    /// The rotor thrusts f₁…f₄ actually applied, when a mixer is present.
-    pub rotors: Option<[f64; 4]>,
-    /// True when a rotor was clamped.
-    pub saturated: bool,
+pub struct StepRecord<D> {
+    /// The inputs the law commanded.
+    pub commanded: Vec<Input>,
+    /// The inputs handed to the plant (after rotor saturation, if any).
+    pub applied: Vec<Input>,
+    /// The rotor thrusts f₁…f₄ actually applied, for each vehicle with a mixer.
+    pub rotors: Vec<Option<[f64; 4]>>,
+    /// True for each vehicle of which a rotor was clamped.
+    pub saturated: Vec<bool>,
     /// The law's diagnostics.
-    pub diagnostics: Diagnostics,
+    pub diagnostics: D,
 }
 
 /// A [`ControlLaw`] with its own state, run in step with the plant; implements
@@ -116,8 +117,8 @@ pub struct StepRecord {
 pub struct Integrated<L: ControlLaw> {
     law: L,
     own: L::Own,
-    mixer: Option<RotorMixer>,
-    last: Option<StepRecord>,
+    mixers: Vec<Option<RotorMixer>>,
+    last: Option<StepRecord<L::Diagnostics>>,
 }
 
 impl<L: ControlLaw> Integrated<L> {
@@ -127,15 +128,25 @@ impl<L: ControlLaw> Integrated<L> {
         Self {
             law,
             own,
-            mixer: None,
+            mixers: Vec::new(),
             last: None,
         }
     }
 
-    /// Saturates every rotor through `mixer` before the input reaches the plant.
-    pub fn with_mixer(mut self, mixer: RotorMixer) -> Self {
-        self.mixer = Some(mixer);
+    /// Saturates the rotors of vehicle i through `mixers[i]` (none where `None`) before
+    /// the inputs reach the plant.
+    pub fn with_mixers(mut self, mixers: Vec<Option<RotorMixer>>) -> Self {
+        self.mixers = mixers;
         self
+    }
+
+    /// Saturates the rotors of every vehicle of `model` that has rotor data.
+    pub fn with_rotors_of(self, model: &System) -> Self {
+        let mixers = model
+            .quadrotors()
+            .map(|q| q.rotors.as_ref().map(RotorMixer::new))
+            .collect();
+        self.with_mixers(mixers)
     }
 
     /// The law (parameters).
@@ -149,7 +160,7 @@ impl<L: ControlLaw> Integrated<L> {
     }
 
     /// What happened on the last step, if any.
-    pub fn last_step(&self) -> Option<&StepRecord> {
+    pub fn last_step(&self) -> Option<&StepRecord<L::Diagnostics>> {
         self.last.as_ref()
     }
 
@@ -158,6 +169,56 @@ impl<L: ControlLaw> Integrated<L> {
         self.own = self.law.initial_state();
         self.last = None;
     }
+
+    /// The inputs held over [t, t + dt) at `measured` in the law's own coordinates,
+    /// with ζ advanced over the step.
+    pub fn step_measured(
+        &mut self,
+        measured: &L::Measured,
+        dt: f64,
+    ) -> Result<&[Input], ControlError> {
+        let out = self.law.evaluate(&self.own, measured)?;
+        if let Some((i, u)) = out.inputs.iter().enumerate().find(|(_, u)| !u.is_finite()) {
+            return Err(ControlError::Failed {
+                name: self.law.name().to_string(),
+                t: measured.time(),
+                problem: format!(
+                    "non-finite command for vehicle {}: f = {}, M = {:?}",
+                    i + 1,
+                    u.f,
+                    u.moment
+                ),
+            });
+        }
+        let n = out.inputs.len();
+        let mut applied = Vec::with_capacity(n);
+        let mut rotors = Vec::with_capacity(n);
+        let mut saturated = Vec::with_capacity(n);
+        for (i, u) in out.inputs.iter().enumerate() {
+            match self.mixers.get(i).and_then(Option::as_ref) {
+                Some(m) => {
+                    let s = m.saturate(u);
+                    applied.push(s.input);
+                    rotors.push(Some(s.rotors));
+                    saturated.push(s.clamped);
+                }
+                None => {
+                    applied.push(*u);
+                    rotors.push(None);
+                    saturated.push(false);
+                }
+            }
+        }
+        self.own = self.law.advance(&self.own, &out.rate, dt);
+        let record = self.last.insert(StepRecord {
+            commanded: out.inputs,
+            applied,
+            rotors,
+            saturated,
+            diagnostics: out.diagnostics,
+        });
+        Ok(&record.applied)
+    }
 }
 
 impl<L: ControlLaw> Controller for Integrated<L> {
@@ -165,33 +226,31 @@ impl<L: ControlLaw> Controller for Integrated<L> {
         self.law.name()
     }
 
-    fn step(&mut self, measured: &State, dt: f64) -> Result<Input, ControlError> {
-        let out = self.law.evaluate(&self.own, measured)?;
-        if !out.input.is_finite() {
+    fn step(
+        &mut self,
+        measured: &SystemState,
+        dt: f64,
+        inputs: &mut [Input],
+    ) -> Result<(), ControlError> {
+        let name = self.law.name().to_string();
+        let m = L::Measured::from_system(measured).ok_or_else(|| ControlError::Failed {
+            name: name.clone(),
+            t: measured.t(),
+            problem: "the measured state is of another kind of system than the law's".into(),
+        })?;
+        let applied = self.step_measured(m, dt)?;
+        if applied.len() != inputs.len() {
             return Err(ControlError::Failed {
-                name: self.law.name().to_string(),
-                t: measured.t,
+                name,
+                t: measured.t(),
                 problem: format!(
-                    "non-finite command f = {}, M = {:?}",
-                    out.input.f, out.input.moment
+                    "the law gave {} inputs for {} vehicles",
+                    applied.len(),
+                    inputs.len()
                 ),
             });
         }
-        let (applied, rotors, saturated) = match &self.mixer {
-            Some(m) => {
-                let s = m.saturate(&out.input);
-                (s.input, Some(s.rotors), s.clamped)
-            }
-            None => (out.input, None, false),
-        };
-        self.own = self.law.advance(&self.own, &out.rate, dt);
-        self.last = Some(StepRecord {
-            commanded: out.input,
-            applied,
-            rotors,
-            saturated,
-            diagnostics: out.diagnostics,
-        });
-        Ok(applied)
+        inputs.copy_from_slice(applied);
+        Ok(())
     }
 }

@@ -1,14 +1,15 @@
-use slung_plant::{Input, State};
+use slung_plant::{Input, SystemState};
 
 use crate::{ControlError, Controller};
 
-/// One piece of an open-loop schedule: `input` from `start` until the next piece begins.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One piece of an open-loop schedule: `inputs` (one per vehicle, model order) from
+/// `start` until the next piece begins.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ScheduleSegment {
     /// Start time, s.
     pub start: f64,
-    /// The input held from `start` on.
-    pub input: Input,
+    /// The inputs held from `start` on, one per vehicle.
+    pub inputs: Vec<Input>,
 }
 
 /// A piecewise-constant input schedule (open loop). Before the first segment's start
@@ -28,18 +29,26 @@ impl OpenLoopSchedule {
         }
         if segments
             .iter()
-            .any(|s| !s.start.is_finite() || !s.input.is_finite())
+            .any(|s| !s.start.is_finite() || !s.inputs.iter().all(Input::is_finite))
         {
             return Err("an open-loop schedule has a non-finite time or input".into());
+        }
+        if segments
+            .iter()
+            .any(|s| s.inputs.len() != segments[0].inputs.len())
+        {
+            return Err(
+                "the segments of an open-loop schedule hold different numbers of inputs".into(),
+            );
         }
         segments.sort_by(|a, b| a.start.total_cmp(&b.start));
         Ok(Self { segments })
     }
 
-    /// The same input for all time.
-    pub fn constant(input: Input) -> Self {
+    /// The same inputs (one per vehicle) for all time.
+    pub fn constant(inputs: Vec<Input>) -> Self {
         Self {
-            segments: vec![ScheduleSegment { start: 0.0, input }],
+            segments: vec![ScheduleSegment { start: 0.0, inputs }],
         }
     }
 
@@ -48,14 +57,14 @@ impl OpenLoopSchedule {
         &self.segments
     }
 
-    /// The input in force at time `t`.
-    pub fn at(&self, t: f64) -> Input {
+    /// The inputs in force at time `t`.
+    pub fn at(&self, t: f64) -> &[Input] {
         // Tolerate round-off in t: a step starting 1e-9 s before a boundary is on it.
         let idx = self
             .segments
             .partition_point(|s| s.start <= t + 1e-9)
             .saturating_sub(1);
-        self.segments[idx].input
+        &self.segments[idx].inputs
     }
 }
 
@@ -64,8 +73,26 @@ impl Controller for OpenLoopSchedule {
         "open-loop"
     }
 
-    fn step(&mut self, measured: &State, _dt: f64) -> Result<Input, ControlError> {
-        Ok(self.at(measured.t))
+    fn step(
+        &mut self,
+        measured: &SystemState,
+        _dt: f64,
+        inputs: &mut [Input],
+    ) -> Result<(), ControlError> {
+        let held = self.at(measured.t());
+        if held.len() != inputs.len() {
+            return Err(ControlError::Failed {
+                name: "open-loop".into(),
+                t: measured.t(),
+                problem: format!(
+                    "the schedule holds {} inputs for {} vehicles",
+                    held.len(),
+                    inputs.len()
+                ),
+            });
+        }
+        inputs.copy_from_slice(held);
+        Ok(())
     }
 }
 
@@ -86,17 +113,17 @@ mod tests {
         let s = OpenLoopSchedule::new(vec![
             ScheduleSegment {
                 start: 1.0,
-                input: input(2.0),
+                inputs: vec![input(2.0)],
             },
             ScheduleSegment {
                 start: 0.0,
-                input: input(1.0),
+                inputs: vec![input(1.0)],
             },
         ])
         .unwrap();
-        assert_eq!(s.at(0.0).f, 1.0);
-        assert_eq!(s.at(0.999).f, 1.0);
-        assert_eq!(s.at(1.0 - 1e-12).f, 2.0);
-        assert_eq!(s.at(5.0).f, 2.0);
+        assert_eq!(s.at(0.0)[0].f, 1.0);
+        assert_eq!(s.at(0.999)[0].f, 1.0);
+        assert_eq!(s.at(1.0 - 1e-12)[0].f, 2.0);
+        assert_eq!(s.at(5.0)[0].f, 2.0);
     }
 }

@@ -54,7 +54,7 @@ fn flip(
         ])
         .unwrap();
     }
-    let mut c = Integrated::new(law).with_mixer(mixer);
+    let mut c = Integrated::new(law).with_mixers(vec![Some(mixer)]);
     let dist = Disturbance::fixed(Vec3::new(0.25, 0.125, 0.2), Vec3::new(0.03, -0.06, 0.09));
     let dt = 1e-3;
     let mut max_drop: f64 = 0.0;
@@ -69,7 +69,7 @@ fn flip(
         2000,
         |s, rec, _own| {
             max_drop = max_drop.max(s.body.x.z);
-            saturated += rec.saturated as usize;
+            saturated += rec.saturated[0] as usize;
             if s.t > 0.2 && s.t < 0.375 {
                 min_psi = min_psi.min(rec.diagnostics.attitude.psi);
             }

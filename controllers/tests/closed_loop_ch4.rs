@@ -8,12 +8,12 @@ use assembly_models::{rod, thesis_box};
 use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions};
 use slung_controllers::AssemblyPrediction;
 use slung_controllers::{
-    AssemblyAttitudeGains, AssemblyController, AssemblyLqrScales, AssemblyStepRecord,
-    IntegratedAssembly, PayloadAssemblyController, PayloadFreeAxis,
+    AssemblyAttitudeGains, AssemblyDiagnostics, AssemblyLqrScales, Integrated,
+    PayloadAssemblyController, PayloadFreeAxis, StepRecord,
 };
 use slung_geometry::{exp_so3, Vec3};
 use slung_models::PayloadAssembly;
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Plant};
 
 /// Runs the controller on the analytic plant for `steps` steps of `dt`, calling `each`
 /// with the state at the start of every step and the wrapper's record of that step.
@@ -21,10 +21,10 @@ fn run(
     model: &PayloadAssembly,
     initial: AssemblyState,
     disturbance: AssemblyDisturbance,
-    controller: &mut IntegratedAssembly<PayloadAssemblyController>,
+    controller: &mut Integrated<PayloadAssemblyController>,
     dt: f64,
     steps: usize,
-    mut each: impl FnMut(&AssemblyState, &AssemblyStepRecord),
+    mut each: impl FnMut(&AssemblyState, &StepRecord<AssemblyDiagnostics>),
 ) -> AssemblyState {
     let mut plant = AssemblyAnalyticPlant::new(
         model.clone(),
@@ -34,12 +34,12 @@ fn run(
     )
     .unwrap();
     for _ in 0..steps {
-        let s = plant.state();
-        let u = controller.step(&s, dt).unwrap();
+        let s = plant.assembly_state();
+        let u = controller.step_measured(&s, dt).unwrap().to_vec();
         each(&s, controller.last_step().unwrap());
         plant.step(&u, dt).unwrap();
     }
-    plant.state()
+    plant.assembly_state()
 }
 
 /// Largest tilt of any vehicle, rad.
@@ -78,7 +78,7 @@ fn box_run(seconds: f64) -> (Summary, AssemblyState) {
         false,
     )
     .unwrap();
-    let mut c = IntegratedAssembly::new(law);
+    let mut c = Integrated::new(law);
     let initial = AssemblyState::hanging(&model, Vec3::new(1.0, 4.8, 0.0));
     let dt = 1e-3;
     let mut sum = Summary {
@@ -184,7 +184,7 @@ fn rod_run(integral: bool, prediction: AssemblyPrediction, seconds: f64) -> RodS
     if let Some(i) = &law.integral {
         println!("rod integral: k_z = {:.4} 1/s, σ = {} N s", i.k_z, i.sigma);
     }
-    let mut c = IntegratedAssembly::new(law);
+    let mut c = Integrated::new(law);
     // Large initial errors: payload 0.7 m off, rod yawed 0.5 rad and tilted 0.3 rad,
     // vehicle 1 pitched −35° (as the §4.5 second case).
     let mut initial = AssemblyState::hanging(&model, x0_d + Vec3::new(0.5, -0.4, 0.3));
@@ -299,13 +299,13 @@ fn per_vehicle_rotor_saturation_is_applied() {
         false,
     )
     .unwrap();
-    let mut c = IntegratedAssembly::new(law).with_rotors_of(&model);
+    let mut c = Integrated::new(law).with_rotors_of(&slung_models::System::Assembly(model.clone()));
     // Vehicles 1 and 2 upside down: each commands a moment far beyond its rotors.
     let mut s = AssemblyState::hanging(&model, Vec3::new(0.44, 0.78, -0.5));
     for i in 0..2 {
         s.carriers[i].r = exp_so3(&Vec3::new(3.0, 0.0, 0.0));
     }
-    let applied = c.step(&s, 1e-3).unwrap();
+    let applied = c.step_measured(&s, 1e-3).unwrap().to_vec();
     let rec = c.last_step().unwrap();
     println!(
         "commanded {:?}\napplied {:?}\nsaturated {:?}",
@@ -358,7 +358,7 @@ fn tilted_box_with_curved_cables_is_stabilised() {
         false,
     )
     .unwrap();
-    let mut ctl = IntegratedAssembly::new(law);
+    let mut ctl = Integrated::new(law);
     let mut s = AssemblyState::hanging(&model, Vec3::new(2.4, 0.8, -1.0));
     s.payload.r = exp_so3(&Vec3::new(30f64.to_radians(), 0.0, 0.0));
     for i in [0, 2] {

@@ -8,7 +8,7 @@ use slung_engine::{EngineOptions, RapierAssemblyPlant};
 use slung_geometry::{exp_so3, project_tangent, Vec3};
 use slung_models::thesis_ch4::ch4_box;
 use slung_models::GRAVITY;
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant};
 
 const DT: f64 = 1e-3;
 const SUBSTEPS: usize = 16;

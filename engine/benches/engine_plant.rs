@@ -90,7 +90,7 @@ fn control_step(c: &mut Criterion) {
     )
     .expect("engine plant");
     g.bench_function(format!("rapier_{ENGINE_SUBSTEPS}_substeps"), |b| {
-        b.iter(|| engine.step(&u, DT).expect("engine step"))
+        b.iter(|| engine.step(&[u], DT).expect("engine step"))
     });
 
     let mut analytic = AnalyticPlant::new(
@@ -104,7 +104,7 @@ fn control_step(c: &mut Criterion) {
     )
     .expect("analytic plant");
     g.bench_function("analytic_rkmk4_1_substep", |b| {
-        b.iter(|| analytic.step(&u, DT).expect("analytic step"))
+        b.iter(|| analytic.step(&[u], DT).expect("analytic step"))
     });
     g.finish();
 }

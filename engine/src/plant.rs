@@ -2,8 +2,10 @@
 
 use rapier3d_f64::pipeline::PhysicsWorld;
 use slung_geometry::Vec3;
-use slung_models::VehicleModel;
-use slung_plant::{Disturbance, Input, Plant, PlantError, Regressor, State};
+use slung_models::{System, VehicleModel};
+use slung_plant::{
+    check_step, Disturbance, Input, Plant, PlantError, Regressor, State, SystemState,
+};
 
 use crate::build::{build, Vehicle};
 use crate::readback::{self, BodyPoints};
@@ -21,6 +23,8 @@ const READBACK_TOLERANCE: f64 = 1e-12;
 /// (DESIGN.md §1, §4). States in and out are in the thesis frame.
 pub struct RapierPlant {
     model: VehicleModel,
+    /// The model as the plant interface reports it.
+    system: System,
     world: PhysicsWorld,
     vehicle: Vehicle,
     disturbance: Disturbance,
@@ -63,6 +67,7 @@ impl RapierPlant {
             && matches!(disturbance.regressor_r, Regressor::Identity))
         .then(|| (disturbance.force(&initial), disturbance.moment(&initial)));
         let plant = Self {
+            system: System::from(model.clone()),
             model,
             world,
             vehicle,
@@ -166,16 +171,9 @@ impl RapierPlant {
     }
 }
 
-impl Plant for RapierPlant {
-    fn name(&self) -> &'static str {
-        "rapier"
-    }
-
-    fn model(&self) -> &VehicleModel {
-        &self.model
-    }
-
-    fn state(&self) -> State {
+impl RapierPlant {
+    /// The current state in the Ch. 2–3 coordinates.
+    pub fn vehicle_state(&self) -> State {
         // Every handle was checked at construction and none is ever removed, so the
         // read cannot fail; a NaN state reports a failure the way step() would.
         readback::read(&self.world, &self.vehicle, self.t).unwrap_or_else(|_| State {
@@ -189,19 +187,24 @@ impl Plant for RapierPlant {
             links: Vec::new(),
         })
     }
+}
 
-    fn step(&mut self, input: &Input, dt: f64) -> Result<(), PlantError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(PlantError::Input(format!(
-                "step size must be finite and positive, got {dt}"
-            )));
-        }
-        if !input.is_finite() {
-            return Err(PlantError::Input(format!(
-                "input at t = {} s is not finite: f = {}, M = {:?}",
-                self.t, input.f, input.moment
-            )));
-        }
+impl Plant for RapierPlant {
+    fn name(&self) -> &'static str {
+        "rapier"
+    }
+
+    fn model(&self) -> &System {
+        &self.system
+    }
+
+    fn state(&self) -> SystemState {
+        SystemState::Vehicle(self.vehicle_state())
+    }
+
+    fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
+        check_step(&self.system, self.t, inputs, dt)?;
+        let input = &inputs[0];
         let t0 = self.t;
         let n = self.options.substeps;
         let h = dt / n as f64;

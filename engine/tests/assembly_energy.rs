@@ -9,7 +9,7 @@ use slung_engine::{EngineOptions, RapierAssemblyPlant};
 use slung_geometry::{exp_so3, project_tangent, Vec3};
 use slung_models::thesis_ch4::{ch4_box, ch4_rod};
 use slung_models::PayloadAssembly;
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input, LinkState};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, LinkState, Plant};
 
 const DT: f64 = 1e-3;
 
@@ -81,11 +81,12 @@ fn internal_drift(
     )
     .unwrap();
     let u = vec![Input::zero(); model.vehicle_count()];
-    let e0 = internal_kinetic_energy(model, &p.state(), link_inertia);
+    let e0 = internal_kinetic_energy(model, &p.assembly_state(), link_inertia);
     let mut worst: f64 = 0.0;
     for _ in 0..steps {
         p.step(&u, DT).unwrap();
-        worst = worst.max((internal_kinetic_energy(model, &p.state(), link_inertia) - e0).abs());
+        worst = worst
+            .max((internal_kinetic_energy(model, &p.assembly_state(), link_inertia) - e0).abs());
     }
     worst
 }

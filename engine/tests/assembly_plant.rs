@@ -9,9 +9,7 @@ use slung_geometry::{exp_so3, project_tangent, Mat3, Vec3};
 use slung_models::generator::{AssemblySpec, LinkSpec, PayloadShape, PayloadSpec};
 use slung_models::thesis_ch4::{ch4_box, ch4_box_heavy, ch4_quadrotor, ch4_rod};
 use slung_models::{PayloadAssembly, GRAVITY};
-use slung_plant::{
-    AssemblyDisturbance, AssemblyPlant, AssemblyState, Input, LinkState, PlantError,
-};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, LinkState, Plant, PlantError};
 
 const DT: f64 = 1e-3;
 
@@ -112,7 +110,7 @@ fn static_hover_thrusts_hold_every_assembly_at_rest_so_attachments_and_masses_ar
         for _ in 0..300 {
             p.step(&u, DT).unwrap();
         }
-        let (d, v) = distance_from(&p.state(), &s0);
+        let (d, v) = distance_from(&p.assembly_state(), &s0);
         assert!(
             d < 1e-10 && v < 1e-10,
             "{}: moved {d:.3e}, speed {v:.3e}",
@@ -125,7 +123,7 @@ fn static_hover_thrusts_hold_every_assembly_at_rest_so_attachments_and_masses_ar
         for _ in 0..100 {
             p.step(&u_off, DT).unwrap();
         }
-        let (d, _) = distance_from(&p.state(), &s0);
+        let (d, _) = distance_from(&p.assembly_state(), &s0);
         assert!(
             d > 1e-5,
             "{}: an unbalanced vehicle left it at rest",
@@ -193,12 +191,12 @@ fn state_written_is_the_state_read_so_the_boundary_frames_agree() {
     let model = ch4_box_heavy();
     let s0 = tilted_box_state(&model);
     let p = plant(&model, s0.clone(), 1);
-    let s = p.state();
+    let s = p.assembly_state();
     let e = max_state_error(&s, &s0);
     assert!(e < 1e-12, "read back {e:.3e} from what was written");
     assert_eq!(s.t, s0.t);
     assert_eq!(p.name(), "rapier");
-    assert_eq!(p.model(), &model);
+    assert_eq!(p.model().as_assembly(), Some(&model));
 }
 
 #[test]
@@ -210,7 +208,7 @@ fn engine_bodies_sit_where_the_thesis_kinematics_put_them() {
     let mut p = plant(&model, s0, 4);
     for step in 0..=300 {
         if step % 150 == 0 {
-            let s = p.state();
+            let s = p.assembly_state();
             let pts = p.body_points().unwrap();
             assert!((pts.payload - s.payload.x).norm() < 1e-12);
             for i in 0..model.vehicle_count() {
@@ -247,7 +245,7 @@ fn free_fall_moves_everything_like_a_point_in_gravity_so_no_force_is_applied_twi
     for _ in 0..steps {
         p.step(&thrusts(&[0.0; 4]), DT).unwrap();
     }
-    let s = p.state();
+    let s = p.assembly_state();
     let t = steps as f64 * DT;
     let fall = Vec3::new(0.0, 0.0, 0.5 * GRAVITY * t * (t + h));
     let want = s0.payload.x + s0.payload.v * t + fall;
@@ -336,7 +334,7 @@ fn pendulum_error(substeps: usize) -> f64 {
     let u = thrusts(&[f]);
     let mut angle = Vec::new();
     while angle.len() as f64 * DT < 3.2 * want {
-        let q = p.state().carriers[0].links[0].q;
+        let q = p.assembly_state().carriers[0].links[0].q;
         angle.push(q.x.atan2(q.z));
         p.step(&u, DT).unwrap();
     }
@@ -398,7 +396,7 @@ fn a_disturbance_moment_is_added_to_the_input_moment_of_its_vehicle() {
         by_input.step(&u, DT).unwrap();
         by_disturbance.step(&u_dist, DT).unwrap();
     }
-    let (a, b) = (by_input.state(), by_disturbance.state());
+    let (a, b) = (by_input.assembly_state(), by_disturbance.assembly_state());
     let e = max_state_error(&a, &b);
     assert!(e < 1e-12, "{e:.3e}");
     // The moment did something: vehicle 2 turned.
@@ -434,7 +432,7 @@ fn a_disturbance_force_acts_on_its_own_vehicle_like_thrust() {
         for _ in 0..100 {
             p.step(&u, DT).unwrap();
         }
-        let (d, _) = distance_from(&p.state(), &s0);
+        let (d, _) = distance_from(&p.assembly_state(), &s0);
         assert_eq!(d < 1e-10, stays, "force on vehicle {on}: moved {d:.3e}");
     }
 }
@@ -455,7 +453,7 @@ fn a_vehicle_without_moment_keeps_its_attitude_to_first_order_in_h() {
         for _ in 0..300 {
             p.step(&thrusts(&f), DT).unwrap();
         }
-        let s = p.state();
+        let s = p.assembly_state();
         (0..2)
             .map(|i| (s.carriers[i].r - s0.carriers[i].r).norm())
             .fold(0.0, f64::max)

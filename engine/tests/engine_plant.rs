@@ -78,9 +78,9 @@ fn hover_at_total_weight_stays_at_rest_so_gravity_and_thrust_balance() {
         moment: Vec3::zeros(),
     };
     for _ in 0..2000 {
-        p.step(&u, 1e-3).unwrap();
+        p.step(&[u], 1e-3).unwrap();
     }
-    let s = p.state();
+    let s = p.vehicle_state();
     assert!((s.t - 2.0).abs() < 1e-12);
     let drift = (s.body.x - s0.body.x).norm();
     let payload = (s.payload_position(&m) - s0.payload_position(&m)).norm();
@@ -117,9 +117,9 @@ fn pure_yaw_moment_gives_the_analytic_ramp_with_a_first_order_error() {
     for substeps in [1usize, 2, 4] {
         let mut p = engine(&m, State::hanging(&m, Vec3::zeros()), substeps);
         for _ in 0..1000 {
-            p.step(&u, 1e-3).unwrap();
+            p.step(&[u], 1e-3).unwrap();
         }
-        let s = p.state();
+        let s = p.vehicle_state();
         let h = 1e-3 / substeps as f64;
         let omega3 = alpha * t;
         assert!(
@@ -159,7 +159,7 @@ fn link_lengths_stay_exact_in_a_violent_swing_because_joints_are_reduced_coordin
             f,
             moment: Vec3::new(2e-3, -1e-3, 3e-3),
         };
-        p.step(&u, 1e-3).unwrap();
+        p.step(&[u], 1e-3).unwrap();
         let pts = p.body_points().unwrap();
         worst_attachment = worst_attachment.max((pts.joints[0] - pts.vehicle).norm());
         for i in 0..m.link_count() {
@@ -174,7 +174,7 @@ fn link_lengths_stay_exact_in_a_violent_swing_because_joints_are_reduced_coordin
             worst = worst.max((com - m.cable[i].center_of_mass).abs() / l);
         }
     }
-    let s = p.state();
+    let s = p.vehicle_state();
     let speed = s.links.iter().map(|l| l.omega.norm()).fold(0.0, f64::max);
     assert!(
         speed > 5.0,
@@ -203,9 +203,9 @@ fn a_tilted_vehicle_accelerates_where_the_thesis_frame_says() {
         moment: Vec3::zeros(),
     };
     for _ in 0..100 {
-        p.step(&u, 1e-3).unwrap();
+        p.step(&[u], 1e-3).unwrap();
     }
-    let s = p.state();
+    let s = p.vehicle_state();
     let expected = a * 0.1;
     assert!(
         (s.body.v - expected).norm() < 1e-12 * expected.norm(),
@@ -258,8 +258,8 @@ fn engine_and_analytic_agree_on_initial_accelerations_of_the_cable() {
     )
     .unwrap();
     let h = 1e-7;
-    e.step(&u, h).unwrap();
-    let s1 = e.state();
+    e.step(&[u], h).unwrap();
+    let s1 = e.vehicle_state();
     let x_ddot = (s1.body.v - s0.body.v) / h;
     let rel = (x_ddot - acc.x_ddot).norm() / acc.x_ddot.norm();
     assert!(rel < 1e-4, "ẍ engine {x_ddot:?} analytic {:?}", acc.x_ddot);
@@ -306,9 +306,9 @@ fn energy_is_conserved_in_free_fall_so_no_joint_damping_is_left() {
     for substeps in [4usize, 8] {
         let mut p = engine(&m, s0.clone(), substeps);
         for _ in 0..1000 {
-            p.step(&Input::zero(), 1e-3).unwrap();
+            p.step(&[Input::zero()], 1e-3).unwrap();
         }
-        drift.push((mechanical_energy(&m, &p.state()) - e0).abs() / kinetic0);
+        drift.push((mechanical_energy(&m, &p.vehicle_state()) - e0).abs() / kinetic0);
     }
     println!("energy drift / kinetic energy: {drift:?}");
     assert!(
@@ -372,16 +372,16 @@ fn rejects_what_it_cannot_build_and_names_it() {
     let mut p = engine(&m, s, 1);
     let e = p
         .step(
-            &Input {
+            &[Input {
                 f: f64::NAN,
                 moment: Vec3::zeros(),
-            },
+            }],
             1e-3,
         )
         .unwrap_err()
         .to_string();
     assert!(e.contains("not finite"), "{e}");
-    assert!(p.step(&Input::zero(), 0.0).is_err());
+    assert!(p.step(&[Input::zero()], 0.0).is_err());
 }
 
 #[test]
@@ -396,15 +396,15 @@ fn offset_attachment_and_mid_link_masses_are_built() {
     let mut p = engine(&m, swinging(&m, 1.0), 1);
     for _ in 0..200 {
         p.step(
-            &Input {
+            &[Input {
                 f: m.hover_thrust(),
                 moment: Vec3::new(1e-3, 0.0, 0.0),
-            },
+            }],
             1e-3,
         )
         .unwrap();
     }
-    let s = p.state();
+    let s = p.vehicle_state();
     let pts = p.body_points().unwrap();
     let attach = s.body.x + s.body.r * m.quadrotor.cable_attachment;
     assert!((pts.joints[0] - attach).norm() < 1e-12);
@@ -416,5 +416,20 @@ fn offset_attachment_and_mid_link_masses_are_built() {
         // qᵢ is the joint-to-joint direction.
         let q = (pts.joints[i + 1] - pts.joints[i]) / d;
         assert!((q - s.links[i].q).norm() < 1e-12);
+    }
+    // The one state puts every link's outboard end where rapier has it: the cable
+    // starts at the offset joint x + Rρ_c, not at the centre of mass.
+    for (i, p) in s.link_points(&m).iter().enumerate() {
+        let end = match pts.joints.get(i + 1) {
+            Some(j) => *j,
+            None => pts.joints[i] + s.links[i].q * m.cable[i].length,
+        };
+        assert!(
+            (p.x - end).norm() < 1e-12,
+            "link {} end {:?} vs rapier {:?}",
+            i + 1,
+            p.x,
+            end
+        );
     }
 }

@@ -9,12 +9,15 @@ pub mod crossval;
 pub mod error;
 pub mod plants;
 pub mod plot;
+pub mod recorded_run;
 pub mod run;
 pub mod run_record;
 pub mod scenario;
 pub mod summary;
+pub mod system_scenario;
 pub mod trace;
 pub mod trace_diff;
 pub mod trace_read;
 
 pub use error::HarnessError;
+pub use system_scenario::{load as load_scenario, Scenario};

@@ -4,7 +4,7 @@ use slung_analytic::AnalyticPlant;
 use slung_engine::{EngineOptions, RapierPlant};
 use slung_plant::{Plant, PlantError};
 
-use crate::scenario::Scenario;
+use crate::scenario::VehicleScenario;
 
 /// Which plant simulates a scenario.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -26,7 +26,7 @@ impl PlantKind {
 }
 
 /// A plant of `kind` for `scenario`, at its initial state.
-pub fn build(kind: PlantKind, scenario: &Scenario) -> Result<Box<dyn Plant>, PlantError> {
+pub fn build(kind: PlantKind, scenario: &VehicleScenario) -> Result<Box<dyn Plant>, PlantError> {
     match kind {
         PlantKind::Analytic => Ok(Box::new(AnalyticPlant::new(
             scenario.model.clone(),

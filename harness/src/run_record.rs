@@ -1,4 +1,6 @@
-//! `run.json`: the scenario as resolved, versions, wall time and step count of one run.
+//! `run.json`: the scenario as resolved, versions, wall time and step count of one run,
+//! for scenarios of every kind (the vehicle scenario's resolved form is here, the
+//! assembly's in `crate::assembly::record`).
 
 use std::path::Path;
 
@@ -7,14 +9,14 @@ use slung_geometry::Vec3;
 use slung_models::VehicleModel;
 
 use crate::run::RunOutcome;
-use crate::scenario::{ControlSpec, Scenario};
-use crate::HarnessError;
+use crate::scenario::{ControlSpec, VehicleScenario};
+use crate::{HarnessError, Scenario};
 
-fn v3(v: &Vec3) -> Value {
+pub(crate) fn v3(v: &Vec3) -> Value {
     json!([v.x, v.y, v.z])
 }
 
-fn m3(m: &nalgebra::Matrix3<f64>) -> Value {
+pub(crate) fn m3(m: &nalgebra::Matrix3<f64>) -> Value {
     json!([
         [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
         [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
@@ -53,12 +55,12 @@ pub fn model_json(model: &VehicleModel) -> Value {
 }
 
 /// The scenario as resolved.
-pub fn scenario_json(s: &Scenario) -> Value {
+pub fn scenario_json(s: &VehicleScenario) -> Value {
     let control = match &s.control {
         ControlSpec::OpenLoop(sch) => json!({
             "kind": "open-loop",
             "segments": sch.segments().iter().map(|g| json!({
-                "start": g.start, "f": g.input.f, "M": v3(&g.input.moment)
+                "start": g.start, "f": g.inputs[0].f, "M": v3(&g.inputs[0].moment)
             })).collect::<Vec<_>>(),
         }),
         ControlSpec::Geometric(g) => crate::control::describe::geometric(g),
@@ -93,16 +95,16 @@ pub fn scenario_json(s: &Scenario) -> Value {
     })
 }
 
-/// The whole record of one run.
-pub fn record(s: &Scenario, plant: &str, outcome: &RunOutcome, rows: usize) -> Value {
+/// The whole record of one run of `s` on `plant`, of either kind.
+pub fn record(s: &dyn Scenario, plant: &str, outcome: &RunOutcome, rows: usize) -> Value {
     json!({
         "slung_version": env!("CARGO_PKG_VERSION"),
         "plant": plant,
-        "scenario": scenario_json(s),
+        "scenario": s.resolved_json(),
         "steps": outcome.steps,
         "trace_rows": rows,
         "wall_time_s": outcome.wall_seconds,
-        "real_time_factor": s.duration / outcome.wall_seconds.max(1e-12),
+        "real_time_factor": s.duration() / outcome.wall_seconds.max(1e-12),
     })
 }
 

@@ -1,7 +1,7 @@
-//! Scenario files (TOML): what to simulate, from where, under which inputs, for how long.
+//! Vehicle scenario files (TOML): what to simulate, from where, under which inputs, for how long.
 //!
 //! The format is documented in `docs/scenario-format.md`. Every table rejects unknown
-//! keys; every number is checked finite; the resolved [`Scenario`] holds only values that
+//! keys; every number is checked finite; the resolved [`VehicleScenario`] holds only values that
 //! a plant accepts.
 
 use std::path::{Path, PathBuf};
@@ -11,7 +11,7 @@ use serde::Deserialize;
 use slung_analytic::AnalyticOptions;
 use slung_controllers::{OpenLoopSchedule, ScheduleSegment};
 use slung_geometry::{exp_so3, Vec3};
-use slung_models::{CableLink, Quadrotor, Rotors, VehicleModel};
+use slung_models::{CableLink, Quadrotor, Rotors, System, VehicleModel};
 use slung_plant::{Disturbance, Input, LinkState, RigidBodyState, State};
 
 use crate::HarnessError;
@@ -265,7 +265,7 @@ pub enum ControlSpec {
 
 /// A scenario ready to run: every value checked.
 #[derive(Clone, Debug)]
-pub struct Scenario {
+pub struct VehicleScenario {
     /// The file it came from.
     pub path: PathBuf,
     /// Its name (file stem unless given).
@@ -274,6 +274,8 @@ pub struct Scenario {
     pub description: String,
     /// The vehicle.
     pub model: VehicleModel,
+    /// The same model as the plant interface takes it (kept equal to `model`).
+    pub system: System,
     /// Where the model came from: a URDF path, or "inline".
     pub model_source: String,
     /// The state at t = 0.
@@ -300,7 +302,7 @@ pub struct Scenario {
     pub crossval: CrossvalOptions,
 }
 
-impl Scenario {
+impl VehicleScenario {
     /// The same scenario run for `duration` s instead (same grid); `None` unless it is a
     /// whole number of control steps.
     pub fn with_duration(&self, duration: f64) -> Option<Self> {
@@ -370,6 +372,7 @@ impl Scenario {
             path: path.to_path_buf(),
             name,
             description: file.description.unwrap_or_default(),
+            system: System::Vehicle(model.clone()),
             model,
             model_source,
             initial,
@@ -689,10 +692,10 @@ fn resolve_schedule(
         };
         segs.push(ScheduleSegment {
             start: seg.start,
-            input: Input {
+            inputs: vec![Input {
                 f,
                 moment: vec3(&format!("{key}.M"), Some(seg.moment))?,
-            },
+            }],
         });
     }
     OpenLoopSchedule::new(segs)

@@ -4,12 +4,9 @@
 
 use std::fmt::Write;
 
-use slung_plant::{Input, State};
-
-use crate::plants::{self, PlantKind};
-use crate::run::{controller_for, simulate};
-use crate::scenario::Scenario;
-use crate::trace;
+use crate::plants::PlantKind;
+use crate::recorded_run::run_recorded;
+use crate::scenario::VehicleScenario;
 use crate::HarnessError;
 
 /// Significant digits of every number in a summary.
@@ -32,30 +29,15 @@ pub fn round(v: f64) -> String {
 
 /// A full-rate run of `scenario` on `kind`, in memory: the trace columns and rows.
 pub fn run_in_memory(
-    scenario: &Scenario,
+    scenario: &VehicleScenario,
     kind: PlantKind,
 ) -> Result<(Vec<String>, Vec<Vec<f64>>), HarnessError> {
-    let mut plant = plants::build(kind, scenario)?;
-    let mut controller = controller_for(scenario);
-    let model = scenario.model.clone();
-    let mut rows = Vec::new();
-    let mut buf = Vec::new();
-    simulate(
-        scenario,
-        plant.as_mut(),
-        controller.as_mut(),
-        false,
-        |s: &State, u: &Input| {
-            trace::row(&model, s, u, &mut buf);
-            rows.push(buf.clone());
-            Ok(())
-        },
-    )?;
-    Ok((trace::columns(&scenario.model), rows))
+    let r = run_recorded(scenario, kind)?;
+    Ok((r.trace_columns, r.trace))
 }
 
 /// The golden summary of `scenario` on `kind`.
-pub fn summary(scenario: &Scenario, kind: PlantKind) -> Result<String, HarnessError> {
+pub fn summary(scenario: &VehicleScenario, kind: PlantKind) -> Result<String, HarnessError> {
     let (cols, rows) = run_in_memory(scenario, kind)?;
     let m = &scenario.model;
     let mut s = String::new();

@@ -6,11 +6,11 @@
 use std::path::{Path, PathBuf};
 
 use slung_harness::assembly::gains::check_assembly_gains;
-use slung_harness::assembly::recorded::run_recorded;
-use slung_harness::assembly::{
-    build_plant, control_columns, scenario_kind, simulate, AssemblyScenario, ScenarioKind,
-};
+use slung_harness::assembly::{build_plant, scenario_kind, AssemblyScenario, ScenarioKind};
 use slung_harness::plants::PlantKind;
+use slung_harness::recorded_run::run_recorded;
+use slung_harness::run::simulate;
+use slung_harness::Scenario;
 
 fn models() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models")
@@ -53,7 +53,7 @@ fn a_rod_scenario_resolves_with_its_defaults() {
         .iter()
         .all(|c| c.r == nalgebra::Matrix3::identity()
             && c.links.iter().all(|l| l.q == nalgebra::Vector3::z())));
-    let cols = control_columns(&s).unwrap();
+    let cols = s.controller().diagnostic_columns();
     for c in [
         "t", "ex1", "ex2", "ex3", "Psi0", "Psi1", "Psi2", "e_q", "f1", "f2",
     ] {
@@ -180,7 +180,7 @@ fn open_loop_hover_holds_the_hanging_box_at_rest() {
     // The static equilibrium distribution of "hover" (the default for every vehicle):
     // the box must stay where it is to round-off over 0.2 s.
     let s = parse(&format!("{}[input]\n", head("ch4-box.urdf", 0.2))).unwrap();
-    assert!(control_columns(&s).is_none());
+    assert!(s.controller().diagnostic_columns().is_empty());
     let r = run_recorded(&s, PlantKind::Analytic).unwrap();
     assert!(r.control.is_empty());
     let z = r.series("payload.z").unwrap();
@@ -217,9 +217,16 @@ fn a_diverging_open_loop_run_is_an_error_not_a_panic() {
     );
     let s = parse(&text).unwrap();
     let mut plant = build_plant(PlantKind::Analytic, &s).unwrap();
-    let e = simulate(&s, plant.as_mut(), false, |_, _, _| Ok(()))
-        .unwrap_err()
-        .to_string();
+    let mut controller = s.controller();
+    let e = simulate(
+        &s.grid(),
+        plant.as_mut(),
+        controller.as_mut(),
+        false,
+        |_, _, _| Ok(()),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("diverged"), "{e}");
 }
 

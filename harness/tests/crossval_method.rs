@@ -7,7 +7,7 @@ use slung_analytic::{AnalyticOptions, AnalyticPlant};
 use slung_harness::cli::crossval::reference_samples;
 use slung_harness::crossval::{run_study, StudyOptions};
 use slung_harness::plants::engine_equivalent_model;
-use slung_harness::scenario::Scenario;
+use slung_harness::scenario::VehicleScenario;
 use slung_plant::{Plant, PlantError};
 
 const SCENARIO: &str = r#"
@@ -36,8 +36,10 @@ f = "hover"
 M = [1e-3, -2e-3, 5e-4]
 "#;
 
-fn stand_in(mass_factor: f64) -> impl Fn(&Scenario, usize) -> Result<Box<dyn Plant>, PlantError> {
-    move |s: &Scenario, k: usize| {
+fn stand_in(
+    mass_factor: f64,
+) -> impl Fn(&VehicleScenario, usize) -> Result<Box<dyn Plant>, PlantError> {
+    move |s: &VehicleScenario, k: usize| {
         let mut m = engine_equivalent_model(&s.model, &s.rapier);
         if let Some(l) = m.cable.last_mut() {
             l.mass *= mass_factor;
@@ -68,7 +70,7 @@ fn options() -> StudyOptions {
 
 #[test]
 fn an_order_four_stand_in_converges_at_order_four_and_passes() {
-    let s = Scenario::parse(SCENARIO, std::path::Path::new("stand-in.toml")).unwrap();
+    let s = VehicleScenario::parse(SCENARIO, std::path::Path::new("stand-in.toml")).unwrap();
     let study = run_study(&s, &options(), &reference_samples, &stand_in(1.0)).unwrap();
     let payload = study
         .quantities
@@ -98,7 +100,7 @@ fn an_order_four_stand_in_converges_at_order_four_and_passes() {
 
 #[test]
 fn a_biased_stand_in_fails_on_the_gap() {
-    let s = Scenario::parse(SCENARIO, std::path::Path::new("stand-in.toml")).unwrap();
+    let s = VehicleScenario::parse(SCENARIO, std::path::Path::new("stand-in.toml")).unwrap();
     let study = run_study(&s, &options(), &reference_samples, &stand_in(1.01)).unwrap();
     assert!(!study.pass);
     let payload = study
@@ -112,7 +114,7 @@ fn a_biased_stand_in_fails_on_the_gap() {
 
 #[test]
 fn the_report_is_written_with_plots() {
-    let s = Scenario::parse(SCENARIO, std::path::Path::new("stand-in.toml")).unwrap();
+    let s = VehicleScenario::parse(SCENARIO, std::path::Path::new("stand-in.toml")).unwrap();
     let study = run_study(&s, &options(), &reference_samples, &stand_in(1.0)).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let md = slung_harness::crossval::write_report(&study, dir.path()).unwrap();

@@ -1,7 +1,9 @@
-//! The vehicle model: an immutable description of one quadrotor and the chain of cable
-//! links hanging from its centre of mass (thesis Ch. 2 for no links, Ch. 3 for n ≥ 1).
+//! The system model: an immutable description of what the thesis simulates — one
+//! quadrotor and the chain of cable links hanging from it (Ch. 2 for no links, Ch. 3
+//! for n ≥ 1, [`VehicleModel`]) or several quadrotors on cables carrying one rigid
+//! payload (Ch. 4, [`PayloadAssembly`]) — behind the one type [`System`].
 //!
-//! Both plants are built from this one type, so mass and inertia have one source of
+//! Every plant is built from a [`System`], so mass and inertia have one source of
 //! truth. Quantities are SI; vectors and inertias are in the thesis body frame
 //! (DESIGN.md §2). Models come from URDF files ([`load_urdf`], conventions in
 //! models/README.md) or inline scenario tables; [`generator`] writes URDF files.
@@ -9,6 +11,7 @@
 mod assembly;
 mod error;
 pub mod generator;
+mod system;
 pub mod thesis;
 pub mod thesis_ch4;
 pub mod urdf;
@@ -16,6 +19,7 @@ mod vehicle_model;
 
 pub use assembly::{Carrier, Payload, PayloadAssembly};
 pub use error::ModelError;
+pub use system::System;
 pub use urdf::{
     load_assembly_urdf, load_urdf, parse_assembly_urdf, parse_urdf, read_assembly_urdf, read_urdf,
     urdf_kind, urdf_kind_of, UrdfAssembly, UrdfKind, UrdfVehicle,

@@ -1,7 +1,7 @@
 use slung_geometry::{orthogonality_error, unit_norm_error, Mat3, Vec3};
 use slung_models::VehicleModel;
 
-use crate::PlantError;
+use crate::{PlantError, PointMotion};
 
 /// Position, velocity, attitude and body rate of a rigid body (thesis §2.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,30 +71,46 @@ impl State {
         }
     }
 
-    /// xᵢ = x + Σ_{a ≤ i} l_a q_a: the point mass of every link, m (thesis eq. `posvec33`).
-    pub fn link_positions(&self, model: &VehicleModel) -> Vec<Vec3> {
-        let mut p = self.body.x;
+    /// The joint where the cable hangs from the vehicle: x + Rρ_c and its velocity
+    /// v + R(Ω × ρ_c), with ρ_c the model's `cable_attachment` (body frame; zero in the
+    /// thesis, where the cable joins the centre of mass).
+    pub fn cable_joint(&self, model: &VehicleModel) -> PointMotion {
+        let b = &self.body;
+        let rho = model.quadrotor.cable_attachment;
+        if rho == Vec3::zeros() {
+            // Exactly x and v (adding a zero offset could flip the sign of a −0).
+            return PointMotion { x: b.x, v: b.v };
+        }
+        PointMotion {
+            x: b.x + b.r * rho,
+            v: b.v + b.r * b.omega.cross(&rho),
+        }
+    }
+
+    /// xᵢ = x + Rρ_c + Σ_{a ≤ i} l_a q_a and ẋᵢ = v + R(Ω × ρ_c) + Σ_{a ≤ i} l_a q̇_a: the
+    /// point mass of every link, vehicle to payload (thesis eq. `posvec33`, with the
+    /// cable's joint on the vehicle at [`Self::cable_joint`]).
+    pub fn link_points(&self, model: &VehicleModel) -> Vec<PointMotion> {
+        let mut p = self.cable_joint(model);
         self.links
             .iter()
             .zip(&model.cable)
             .map(|(s, l)| {
-                p += s.q * l.length;
+                p.x += s.q * l.length;
+                p.v += s.q_dot() * l.length;
                 p
             })
             .collect()
     }
 
-    /// ẋᵢ = ẋ + Σ_{a ≤ i} l_a q̇_a, m/s.
+    /// The positions of [`Self::link_points`], m.
+    pub fn link_positions(&self, model: &VehicleModel) -> Vec<Vec3> {
+        self.link_points(model).iter().map(|p| p.x).collect()
+    }
+
+    /// The velocities of [`Self::link_points`], m/s.
     pub fn link_velocities(&self, model: &VehicleModel) -> Vec<Vec3> {
-        let mut p = self.body.v;
-        self.links
-            .iter()
-            .zip(&model.cable)
-            .map(|(s, l)| {
-                p += s.q_dot() * l.length;
-                p
-            })
-            .collect()
+        self.link_points(model).iter().map(|p| p.v).collect()
     }
 
     /// The payload (last point mass) position, or the vehicle's with no cable.
@@ -158,5 +174,77 @@ impl State {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use slung_geometry::{exp_s2, exp_so3};
+
+    /// A swinging Ch. 3 state whose cable hangs from a point off the centre of mass.
+    fn offset_case() -> (VehicleModel, State) {
+        let mut m = VehicleModel::quadrotor("q", 0.5, slung_geometry::Mat3::identity() * 0.01)
+            .with_cable(&[(0.1, 0.2), (0.1, 0.3)]);
+        m.quadrotor.cable_attachment = Vec3::new(0.05, -0.02, 0.1);
+        let q1 = Vec3::new(0.3, 0.1, 1.0).normalize();
+        let q2 = Vec3::new(-0.2, 0.4, 1.0).normalize();
+        let w = |q: Vec3, a: Vec3| a - q * q.dot(&a);
+        let s = State {
+            t: 0.0,
+            body: RigidBodyState {
+                x: Vec3::new(1.0, -2.0, 0.5),
+                v: Vec3::new(0.3, 0.2, -0.1),
+                r: exp_so3(&Vec3::new(0.4, -0.3, 0.2)),
+                omega: Vec3::new(1.5, -0.7, 2.0),
+            },
+            links: vec![
+                LinkState {
+                    q: q1,
+                    omega: w(q1, Vec3::new(2.0, -1.0, 0.5)),
+                },
+                LinkState {
+                    q: q2,
+                    omega: w(q2, Vec3::new(-1.0, 3.0, 0.2)),
+                },
+            ],
+        };
+        (m, s)
+    }
+
+    #[test]
+    fn link_points_start_at_the_offset_cable_joint() {
+        let (m, s) = offset_case();
+        let joint = s.body.x + s.body.r * m.quadrotor.cable_attachment;
+        let p = s.link_points(&m);
+        assert!((p[0].x - (joint + s.links[0].q * 0.2)).norm() < 1e-15);
+        assert!((p[1].x - (p[0].x + s.links[1].q * 0.3)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn link_point_velocities_are_the_time_derivatives_of_their_positions() {
+        // Advance the configuration along its own velocities (Ṙ = RΩ̂, q̇ = ω × q) by
+        // ±ε and difference the positions: the central difference is O(ε²) accurate.
+        let (m, s) = offset_case();
+        let moved = |e: f64| {
+            let mut s2 = s.clone();
+            s2.body.x += s.body.v * e;
+            s2.body.r = s.body.r * exp_so3(&(s.body.omega * e));
+            for l in &mut s2.links {
+                l.q = exp_s2(&(l.omega * e), &l.q);
+            }
+            s2.link_points(&m)
+        };
+        let e = 1e-6;
+        let (a, b) = (moved(e), moved(-e));
+        for (i, p) in s.link_points(&m).iter().enumerate() {
+            let fd = (a[i].x - b[i].x) / (2.0 * e);
+            assert!(
+                (fd - p.v).norm() < 1e-8,
+                "link {}: {fd:?} vs {:?}",
+                i + 1,
+                p.v
+            );
+        }
     }
 }

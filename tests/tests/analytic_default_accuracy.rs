@@ -11,20 +11,20 @@
 use std::path::PathBuf;
 
 use slung_analytic::{AnalyticOptions, AnalyticPlant};
-use slung_harness::run::controller_for;
-use slung_harness::scenario::Scenario;
-use slung_plant::{Plant, State};
+use slung_harness::control::controller_for;
+use slung_harness::scenario::VehicleScenario;
+use slung_plant::{Input, Plant, State};
 
-fn scenario() -> Scenario {
+fn scenario() -> VehicleScenario {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("..")
         .join("scenarios")
         .join("ch3-open-loop-swing.toml");
-    Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    VehicleScenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// The states at every control step of the first `horizon` s, with `substeps`.
-fn trajectory(sc: &Scenario, options: AnalyticOptions, horizon: f64) -> Vec<State> {
+fn trajectory(sc: &VehicleScenario, options: AnalyticOptions, horizon: f64) -> Vec<State> {
     let mut plant = AnalyticPlant::new(
         sc.model.clone(),
         sc.initial.clone(),
@@ -36,18 +36,19 @@ fn trajectory(sc: &Scenario, options: AnalyticOptions, horizon: f64) -> Vec<Stat
     let dt = sc.control_step;
     let steps = ((horizon / dt).round() as usize).min(sc.steps);
     let mut out = Vec::with_capacity(steps);
+    let mut input = [Input::zero()];
     for k in 0..steps {
         let mut measured = plant.state();
-        measured.t = k as f64 * dt;
-        let input = controller.step(&measured, dt).unwrap();
+        measured.set_t(k as f64 * dt);
+        controller.step(&measured, dt, &mut input).unwrap();
         plant.step(&input, dt).unwrap();
-        out.push(plant.state());
+        out.push(plant.vehicle_state());
     }
     out
 }
 
 /// max over the trajectories of the payload distance, m.
-fn max_payload_gap(sc: &Scenario, a: &[State], b: &[State]) -> f64 {
+fn max_payload_gap(sc: &VehicleScenario, a: &[State], b: &[State]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x.payload_position(&sc.model) - y.payload_position(&sc.model)).norm())

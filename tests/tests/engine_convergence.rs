@@ -12,10 +12,10 @@ use std::path::PathBuf;
 use slung_analytic::{AnalyticOptions, AnalyticPlant, Solver};
 use slung_engine::{EngineOptions, RapierPlant};
 use slung_geometry::{exp_s2, project_tangent, Vec3};
-use slung_harness::run::controller_for;
-use slung_harness::scenario::Scenario;
+use slung_harness::control::controller_for;
+use slung_harness::scenario::VehicleScenario;
 use slung_models::VehicleModel;
-use slung_plant::{Plant, State};
+use slung_plant::{Input, Plant, State};
 
 /// When the payload is compared, s.
 const HORIZON: f64 = 0.5;
@@ -26,31 +26,33 @@ const REFERENCE_SUBSTEPS: usize = 8;
 /// Largest extrapolated gap between the plants' payload positions, m.
 const GAP_TOLERANCE: f64 = 1e-5;
 
-fn scenario() -> Scenario {
+fn scenario() -> VehicleScenario {
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/ch3-open-loop-swing.toml");
-    Scenario::load(&path).expect("the Ch. 3 swing scenario loads")
+    VehicleScenario::load(&path).expect("the Ch. 3 swing scenario loads")
 }
 
-fn steps(s: &Scenario) -> usize {
+fn steps(s: &VehicleScenario) -> usize {
     (HORIZON / s.control_step).round() as usize
 }
 
 /// Runs `plant` over the horizon under the scenario's open-loop schedule; returns the
 /// payload position.
-fn payload_at_horizon(s: &Scenario, plant: &mut dyn Plant) -> Vec3 {
+fn payload_at_horizon(s: &VehicleScenario, plant: &mut dyn Plant) -> Vec3 {
     let mut control = controller_for(s);
     let dt = s.control_step;
+    let mut u = [Input::zero()];
     for k in 0..steps(s) {
         let mut state = plant.state();
-        state.t = k as f64 * dt;
-        let u = control.step(&state, dt).expect("open-loop input");
+        state.set_t(k as f64 * dt);
+        control.step(&state, dt, &mut u).expect("open-loop input");
         plant.step(&u, dt).expect("the plant steps");
     }
-    plant.state().payload_position(plant.model())
+    let end = plant.state();
+    end.link_points(plant.model(), 0).last().expect("a cable").x
 }
 
-fn engine(s: &Scenario, substeps: usize) -> RapierPlant {
+fn engine(s: &VehicleScenario, substeps: usize) -> RapierPlant {
     RapierPlant::new(
         s.model.clone(),
         s.initial.clone(),
@@ -64,7 +66,7 @@ fn engine(s: &Scenario, substeps: usize) -> RapierPlant {
 }
 
 /// The model with each link's inertia replaced by what the engine gives it.
-fn engine_equivalent(s: &Scenario) -> VehicleModel {
+fn engine_equivalent(s: &VehicleScenario) -> VehicleModel {
     let principal = engine(s, 1).link_principal_inertia();
     let mut m = s.model.clone();
     for (l, j) in m.cable.iter_mut().zip(principal) {
@@ -74,7 +76,7 @@ fn engine_equivalent(s: &Scenario) -> VehicleModel {
     m
 }
 
-fn analytic(s: &Scenario, model: &VehicleModel, initial: &State, substeps: usize) -> Vec3 {
+fn analytic(s: &VehicleScenario, model: &VehicleModel, initial: &State, substeps: usize) -> Vec3 {
     let mut p = AnalyticPlant::new(
         model.clone(),
         initial.clone(),

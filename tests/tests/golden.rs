@@ -11,7 +11,7 @@
 
 use slung_harness::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use slung_harness::plants::PlantKind;
-use slung_harness::scenario::Scenario;
+use slung_harness::scenario::VehicleScenario;
 use slung_harness::summary::summary;
 
 /// Simulated time of an assembly scenario's rapier golden, s.
@@ -38,7 +38,7 @@ fn check(kind: PlantKind) {
                 (name, assembly_summary(path, kind))
             }
             ScenarioKind::Vehicle => {
-                let scenario = Scenario::load(path).unwrap_or_else(|e| panic!("{e}"));
+                let scenario = VehicleScenario::load(path).unwrap_or_else(|e| panic!("{e}"));
                 let text = summary(&scenario, kind).unwrap_or_else(|e| panic!("{e}"));
                 (scenario.name, text)
             }

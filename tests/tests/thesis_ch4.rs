@@ -15,9 +15,9 @@
 
 use std::path::PathBuf;
 
-use slung_harness::assembly::recorded::{run_recorded, RecordedAssemblyRun};
 use slung_harness::assembly::AssemblyScenario;
 use slung_harness::plants::PlantKind;
+use slung_harness::recorded_run::{run_recorded, RecordedRun as RecordedAssemblyRun};
 
 fn load(name: &str) -> AssemblyScenario {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -1,8 +1,10 @@
 //! The analytic assembly plant: the Ch. 4 vector field integrated by RKMK4.
 
 use slung_geometry::{orthogonality_error, unit_norm_error};
-use slung_models::PayloadAssembly;
-use slung_plant::{AssemblyDisturbance, AssemblyPlant, AssemblyState, Input, PlantError};
+use slung_models::{PayloadAssembly, System};
+use slung_plant::{
+    check_step, AssemblyDisturbance, AssemblyState, Input, Plant, PlantError, SystemState,
+};
 
 use super::accelerations::{AssemblyField, AssemblySolver};
 use super::energy::assembly_mechanical_energy;
@@ -39,6 +41,8 @@ const MANIFOLD_DRIFT_LIMIT: f64 = 1e-6;
 /// docs/derivation-ch4.md).
 #[derive(Clone, Debug)]
 pub struct AssemblyAnalyticPlant {
+    /// The model as the plant interface reports it (the field keeps its own copy).
+    system: System,
     field: AssemblyField,
     integrator: AssemblyLieRk4,
     state: AssemblyState,
@@ -62,6 +66,7 @@ impl AssemblyAnalyticPlant {
         let field = AssemblyField::new(model, disturbance, options.solver)?;
         initial.check(&field.prepared.model, INITIAL_STATE_TOLERANCE)?;
         Ok(Self {
+            system: System::Assembly(field.prepared.model.clone()),
             integrator: AssemblyLieRk4::new(&field, &initial),
             field,
             backup: initial.clone(),
@@ -74,6 +79,11 @@ impl AssemblyAnalyticPlant {
     /// The state without copying it.
     pub fn state_ref(&self) -> &AssemblyState {
         &self.state
+    }
+
+    /// The current state in the Ch. 4 coordinates (a copy).
+    pub fn assembly_state(&self) -> AssemblyState {
+        self.state.clone()
     }
 
     /// Work done by thrust, moments and disturbances since the start, J.
@@ -135,28 +145,30 @@ impl AssemblyAnalyticPlant {
     }
 }
 
-impl AssemblyPlant for AssemblyAnalyticPlant {
+impl Plant for AssemblyAnalyticPlant {
     fn name(&self) -> &'static str {
         "analytic"
     }
 
-    fn model(&self) -> &PayloadAssembly {
-        &self.field.prepared.model
+    fn model(&self) -> &System {
+        &self.system
     }
 
-    fn state(&self) -> AssemblyState {
-        self.state.clone()
+    fn state(&self) -> SystemState {
+        SystemState::Assembly(self.state.clone())
+    }
+
+    fn read_state(&self, out: &mut SystemState) {
+        match out {
+            SystemState::Assembly(s) => copy_state(s, &self.state),
+            other => *other = SystemState::Assembly(self.state.clone()),
+        }
     }
 
     /// Advances by `dt` with `inputs[i]` held on vehicle i (zero-order hold). On any
     /// error the state and the work are left as they were before the call.
     fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(PlantError::Input(format!(
-                "step size must be finite and positive, got {dt}"
-            )));
-        }
-        self.field.prepared.check_inputs(self.state.t, inputs)?;
+        check_step(&self.system, self.state.t, inputs, dt)?;
         copy_state(&mut self.backup, &self.state);
         let work = self.work;
         let result = self.advance(inputs, dt);

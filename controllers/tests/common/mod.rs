@@ -47,14 +47,14 @@ pub fn ch3_model() -> VehicleModel {
 /// Runs `controller` on the analytic plant for `steps` steps of `dt`, calling `each` with
 /// the state at the start of every step, the wrapper's record of that step and the own
 /// state after it.
-pub fn run<L: ControlLaw>(
+pub fn run<L: ControlLaw<Measured = State>>(
     model: &VehicleModel,
     initial: State,
     disturbance: Disturbance,
     controller: &mut Integrated<L>,
     dt: f64,
     steps: usize,
-    mut each: impl FnMut(&State, &StepRecord, &L::Own),
+    mut each: impl FnMut(&State, &StepRecord<L::Diagnostics>, &L::Own),
 ) -> Result<State, ControlError> {
     let mut plant = AnalyticPlant::new(
         model.clone(),
@@ -64,9 +64,9 @@ pub fn run<L: ControlLaw>(
     )
     .expect("plant");
     for k in 0..steps {
-        let mut s = plant.state();
+        let mut s = plant.vehicle_state();
         s.t = k as f64 * dt;
-        let u = controller.step(&s, dt)?;
+        let u = controller.step_measured(&s, dt)?.to_vec();
         each(
             &s,
             controller.last_step().expect("a step was taken"),
@@ -78,7 +78,7 @@ pub fn run<L: ControlLaw>(
             problem: e.to_string(),
         })?;
     }
-    let mut s = plant.state();
+    let mut s = plant.vehicle_state();
     s.t = steps as f64 * dt;
     Ok(s)
 }

@@ -1,12 +1,12 @@
 //! [`RapierAssemblyPlant`]: the engine plant of a payload assembly behind the
-//! [`AssemblyPlant`] interface.
+//! [`Plant`] interface.
 
 use rapier3d_f64::pipeline::PhysicsWorld;
 use slung_geometry::{Mat3, Vec3};
-use slung_models::PayloadAssembly;
+use slung_models::{PayloadAssembly, System};
 use slung_plant::{
-    AssemblyDisturbance, AssemblyPlant, AssemblyState, CarrierState, Input, LinkState, PlantError,
-    RigidBodyState,
+    check_step, AssemblyDisturbance, AssemblyState, CarrierState, Input, LinkState, Plant,
+    PlantError, RigidBodyState, SystemState,
 };
 
 use super::build::{build, AssemblyBodies};
@@ -27,6 +27,8 @@ const READBACK_TOLERANCE: f64 = 1e-12;
 /// thesis frame.
 pub struct RapierAssemblyPlant {
     model: PayloadAssembly,
+    /// The model as the plant interface reports it.
+    system: System,
     world: PhysicsWorld,
     bodies: AssemblyBodies,
     disturbance: AssemblyDisturbance,
@@ -76,6 +78,7 @@ impl RapierAssemblyPlant {
         let (mut world, bodies) = build(&model, &options)?;
         state::write(&mut world, &bodies, &initial)?;
         let plant = Self {
+            system: System::from(model.clone()),
             model,
             world,
             bodies,
@@ -174,43 +177,31 @@ impl RapierAssemblyPlant {
     }
 }
 
-impl AssemblyPlant for RapierAssemblyPlant {
-    fn name(&self) -> &'static str {
-        "rapier"
-    }
-
-    fn model(&self) -> &PayloadAssembly {
-        &self.model
-    }
-
-    fn state(&self) -> AssemblyState {
+impl RapierAssemblyPlant {
+    /// The current state in the Ch. 4 coordinates.
+    pub fn assembly_state(&self) -> AssemblyState {
         // Every handle was checked at construction and none is ever removed, so the read
         // cannot fail; a NaN state reports a failure the way step() would.
         state::read(&self.world, &self.bodies, self.t)
             .unwrap_or_else(|_| nan_state(&self.model, self.t))
     }
+}
+
+impl Plant for RapierAssemblyPlant {
+    fn name(&self) -> &'static str {
+        "rapier"
+    }
+
+    fn model(&self) -> &System {
+        &self.system
+    }
+
+    fn state(&self) -> SystemState {
+        SystemState::Assembly(self.assembly_state())
+    }
 
     fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(PlantError::Input(format!(
-                "step size must be finite and positive, got {dt}"
-            )));
-        }
-        if inputs.len() != self.model.carriers.len() {
-            return Err(PlantError::Input(format!(
-                "{} inputs for an assembly of {} vehicles",
-                inputs.len(),
-                self.model.carriers.len()
-            )));
-        }
-        for (u, c) in inputs.iter().zip(&self.model.carriers) {
-            if !u.is_finite() {
-                return Err(PlantError::Input(format!(
-                    "input of {} at t = {} s is not finite: f = {}, M = {:?}",
-                    c.quadrotor.name, self.t, u.f, u.moment
-                )));
-            }
-        }
+        check_step(&self.system, self.t, inputs, dt)?;
         let t0 = self.t;
         let n = self.options.substeps;
         let h = dt / n as f64;

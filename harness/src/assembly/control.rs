@@ -5,8 +5,8 @@
 
 use serde::Deserialize;
 use slung_controllers::{
-    AssemblyAttitudeGains, AssemblyLqrScales, AssemblyPrediction, Gain, IntegratedAssembly,
-    PayloadAssemblyController, PayloadFreeAxis,
+    AssemblyAttitudeGains, AssemblyLqrScales, AssemblyPrediction, Gain, PayloadAssemblyController,
+    PayloadFreeAxis,
 };
 use slung_geometry::Vec3;
 use slung_models::PayloadAssembly;
@@ -32,21 +32,6 @@ pub struct AssemblyControllerSpec {
     pub scales: AssemblyLqrScales,
     /// Whether the rotors of vehicles with rotor data are saturated.
     pub mixer: bool,
-}
-
-impl AssemblyControllerSpec {
-    /// A fresh controller at its initial own state.
-    pub fn controller(
-        &self,
-        model: &PayloadAssembly,
-    ) -> IntegratedAssembly<PayloadAssemblyController> {
-        let c = IntegratedAssembly::new(self.law.clone());
-        if self.mixer {
-            c.with_rotors_of(model)
-        } else {
-            c
-        }
-    }
 }
 
 #[derive(Debug, Deserialize)]

@@ -15,14 +15,12 @@
 
 pub mod control;
 pub mod gains;
+pub mod instrumented;
 pub mod plant;
 pub mod plot;
 pub mod record;
-pub mod recorded;
-pub mod run;
 pub mod scenario;
 pub mod summary;
-pub mod trace;
 
 use std::path::Path;
 
@@ -31,7 +29,6 @@ use slung_models::UrdfKind;
 
 pub use control::{AssemblyControl, AssemblyControllerSpec};
 pub use plant::{build_plant, build_plant_with, engine_equivalent};
-pub use run::{control_columns, simulate, AssemblyRunOutcome};
 pub use scenario::AssemblyScenario;
 
 use crate::HarnessError;
@@ -39,7 +36,7 @@ use crate::HarnessError;
 /// Which kind of scenario a file is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ScenarioKind {
-    /// One quadrotor with its cable ([`crate::scenario::Scenario`]).
+    /// One quadrotor with its cable ([`crate::scenario::VehicleScenario`]).
     Vehicle,
     /// Several quadrotors carrying a payload ([`AssemblyScenario`]).
     Assembly,

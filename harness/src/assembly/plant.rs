@@ -4,7 +4,7 @@ use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions};
 use slung_engine::assembly::RapierAssemblyPlant;
 use slung_engine::EngineOptions;
 use slung_models::PayloadAssembly;
-use slung_plant::AssemblyPlant;
+use slung_plant::Plant;
 
 use super::scenario::AssemblyScenario;
 use crate::plants::PlantKind;
@@ -12,10 +12,7 @@ use crate::HarnessError;
 
 /// A plant of `kind` for `s` at its initial state: the analytic plant at
 /// `[plant.analytic]`, rapier at `[plant.rapier]` substeps and link inertia.
-pub fn build_plant(
-    kind: PlantKind,
-    s: &AssemblyScenario,
-) -> Result<Box<dyn AssemblyPlant>, HarnessError> {
+pub fn build_plant(kind: PlantKind, s: &AssemblyScenario) -> Result<Box<dyn Plant>, HarnessError> {
     let substeps = match kind {
         PlantKind::Analytic => s.analytic.substeps,
         PlantKind::Rapier => s.rapier.substeps,
@@ -31,8 +28,8 @@ pub fn build_plant_with(
     s: &AssemblyScenario,
     model: &PayloadAssembly,
     substeps: usize,
-) -> Result<Box<dyn AssemblyPlant>, HarnessError> {
-    let built: Result<Box<dyn AssemblyPlant>, _> = match kind {
+) -> Result<Box<dyn Plant>, HarnessError> {
+    let built: Result<Box<dyn Plant>, _> = match kind {
         PlantKind::Analytic => AssemblyAnalyticPlant::new(
             model.clone(),
             s.initial.clone(),
@@ -42,7 +39,7 @@ pub fn build_plant_with(
                 solver: s.analytic.solver,
             },
         )
-        .map(|p| Box::new(p) as Box<dyn AssemblyPlant>),
+        .map(|p| Box::new(p) as Box<dyn Plant>),
         PlantKind::Rapier => RapierAssemblyPlant::new(
             model.clone(),
             s.initial.clone(),
@@ -52,7 +49,7 @@ pub fn build_plant_with(
                 link_inertia: s.rapier.link_inertia,
             },
         )
-        .map(|p| Box::new(p) as Box<dyn AssemblyPlant>),
+        .map(|p| Box::new(p) as Box<dyn Plant>),
     };
     built.map_err(|e| HarnessError::scenario(&s.path, format!("{} plant: {e}", kind.name())))
 }

@@ -1,24 +1,13 @@
-//! `run.json` of an assembly run: the scenario as resolved, the plant, wall time.
+//! The resolved form of an assembly scenario in `run.json` (`crate::run_record` writes
+//! the rest of the record, for every kind).
 
 use serde_json::{json, Value};
-use slung_geometry::Vec3;
+
+use crate::run_record::{m3, v3};
 
 use super::control::AssemblyControl;
-use super::run::AssemblyRunOutcome;
 use super::scenario::AssemblyScenario;
 use slung_controllers::{AssemblyPrediction, PayloadFreeAxis};
-
-fn v3(v: &Vec3) -> Value {
-    json!([v.x, v.y, v.z])
-}
-
-fn m3(m: &nalgebra::Matrix3<f64>) -> Value {
-    json!([
-        [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
-        [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
-        [m[(2, 0)], m[(2, 1)], m[(2, 2)]]
-    ])
-}
 
 /// The scenario as resolved (thesis frame).
 pub fn scenario_json(s: &AssemblyScenario) -> Value {
@@ -103,23 +92,5 @@ pub fn scenario_json(s: &AssemblyScenario) -> Value {
             },
             "rapier": serde_json::to_value(&s.rapier).unwrap_or(Value::Null),
         },
-    })
-}
-
-/// The whole record of one run.
-pub fn record(
-    s: &AssemblyScenario,
-    plant: &str,
-    outcome: &AssemblyRunOutcome,
-    rows: usize,
-) -> Value {
-    json!({
-        "slung_version": env!("CARGO_PKG_VERSION"),
-        "plant": plant,
-        "scenario": scenario_json(s),
-        "steps": outcome.steps,
-        "trace_rows": rows,
-        "wall_time_s": outcome.wall_seconds,
-        "real_time_factor": s.duration / outcome.wall_seconds.max(1e-12),
     })
 }

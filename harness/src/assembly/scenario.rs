@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use slung_analytic::assembly::AssemblyOptions;
 use slung_geometry::{exp_so3, Mat3, Vec3};
-use slung_models::PayloadAssembly;
+use slung_models::{PayloadAssembly, System};
 use slung_plant::{AssemblyDisturbance, AssemblyState, Input, LinkState};
 
 use crate::scenario::{
@@ -166,6 +166,8 @@ pub struct AssemblyScenario {
     pub description: String,
     /// The assembly (from the URDF of `[model] file`).
     pub model: PayloadAssembly,
+    /// The same model as the plant interface takes it (kept equal to `model`).
+    pub system: System,
     /// The URDF path as resolved.
     pub model_source: String,
     /// The state at t = 0 (thesis frame).
@@ -258,6 +260,7 @@ impl AssemblyScenario {
             path: path.to_path_buf(),
             name,
             description: file.description.unwrap_or_default(),
+            system: System::Assembly(model.clone()),
             model,
             model_source: full.display().to_string(),
             initial,

@@ -3,9 +3,9 @@
 
 use std::fmt::Write;
 
-use super::recorded::run_recorded;
 use super::scenario::AssemblyScenario;
 use crate::plants::PlantKind;
+use crate::recorded_run::run_recorded;
 use crate::summary::{round, SAMPLE_INTERVAL};
 use crate::HarnessError;
 

@@ -9,7 +9,7 @@ use clap::Args;
 use crate::assembly::gains::check_assembly_gains;
 use crate::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::control::gain_check::{check_gains, DomainOverrides};
-use crate::scenario::Scenario;
+use crate::scenario::VehicleScenario;
 use crate::HarnessError;
 
 /// Arguments of `slung check-gains`.
@@ -44,7 +44,7 @@ pub fn execute(a: CheckGainsArgs) -> Result<bool, HarnessError> {
         println!("{report}");
         return Ok(report.all_hold());
     }
-    let scenario = Scenario::load(&a.scenario)?;
+    let scenario = VehicleScenario::load(&a.scenario)?;
     let report = check_gains(
         &scenario,
         &DomainOverrides {

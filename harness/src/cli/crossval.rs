@@ -17,7 +17,7 @@ use crate::crossval::{
     study, write_report, AssemblySubject, Sample, Study, StudyOptions, VehicleSubject,
 };
 use crate::plants::{self, engine_equivalent_model, PlantKind};
-use crate::scenario::{CrossvalOptions, Scenario};
+use crate::scenario::{CrossvalOptions, VehicleScenario};
 use crate::summary::round;
 use crate::HarnessError;
 
@@ -59,7 +59,7 @@ pub struct CrossvalArgs {
 /// The reference of a cross-validation: the analytic plant on the model the engine
 /// actually simulates (its link inertia modelled), at four times the scenario's substeps
 /// so that its own error is negligible against the engine's.
-pub fn reference_samples(s: &Scenario) -> Result<Vec<Sample>, PlantError> {
+pub fn reference_samples(s: &VehicleScenario) -> Result<Vec<Sample>, PlantError> {
     let model = engine_equivalent_model(&s.model, &s.rapier);
     let mut plant = AnalyticPlant::new(
         model,
@@ -74,7 +74,10 @@ pub fn reference_samples(s: &Scenario) -> Result<Vec<Sample>, PlantError> {
 }
 
 /// The engine of `s` at `k` substeps per control step.
-pub fn engine_plant(s: &Scenario, k: usize) -> Result<Box<dyn slung_plant::Plant>, PlantError> {
+pub fn engine_plant(
+    s: &VehicleScenario,
+    k: usize,
+) -> Result<Box<dyn slung_plant::Plant>, PlantError> {
     let mut s = s.clone();
     s.rapier.substeps = k;
     plants::build(PlantKind::Rapier, &s)
@@ -132,7 +135,7 @@ pub fn crossval_file(
     let in_file = |e: HarnessError| HarnessError::Other(format!("{}: {e}", path.display()));
     let study = match scenario_kind(path)? {
         ScenarioKind::Vehicle => {
-            let full = Scenario::load(path)?;
+            let full = VehicleScenario::load(path)?;
             let opts = options_for(&full.crossval, ladder, long, horizon)?;
             let output_step = full.control_step * full.output_every as f64;
             let cut = cut_at(full.duration, output_step, opts.horizon)

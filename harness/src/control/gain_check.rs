@@ -34,9 +34,9 @@ use slung_models::GRAVITY;
 
 use super::cable::CableSpec;
 use super::geometric::GeometricSpec;
-use super::recorded_run::run_recorded;
 use crate::plants::PlantKind;
-use crate::scenario::{ControlSpec, Scenario};
+use crate::recorded_run::run_recorded;
+use crate::scenario::{ControlSpec, VehicleScenario};
 use crate::HarnessError;
 
 /// Values that replace the derived domain constants.
@@ -125,7 +125,10 @@ fn condition(name: impl Into<String>, value: f64, relation: &'static str, bound:
 }
 
 /// The report for `scenario`'s controller.
-pub fn check_gains(scenario: &Scenario, o: &DomainOverrides) -> Result<GainReport, HarnessError> {
+pub fn check_gains(
+    scenario: &VehicleScenario,
+    o: &DomainOverrides,
+) -> Result<GainReport, HarnessError> {
     let err = |m: String| HarnessError::scenario(&scenario.path, m);
     for (key, v) in [
         ("--psi1", o.psi1),
@@ -177,7 +180,7 @@ struct PhaseStats {
 }
 
 fn geometric(
-    scenario: &Scenario,
+    scenario: &VehicleScenario,
     g: &GeometricSpec,
     o: &DomainOverrides,
 ) -> Result<GainReport, HarnessError> {
@@ -403,7 +406,7 @@ fn eigen_list(j: &slung_geometry::Mat3) -> String {
     format!("[{:.6e}, {:.6e}, {:.6e}] kg m²", e[0], e[1], e[2])
 }
 
-fn cable(scenario: &Scenario, c: &CableSpec) -> GainReport {
+fn cable(scenario: &VehicleScenario, c: &CableSpec) -> GainReport {
     let law = &c.law;
     let a = law.gains.closed_loop(&law.lin);
     let mut eig: Vec<nalgebra::Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();

@@ -1,16 +1,9 @@
-//! The controller a closed-loop run steps: an [`Integrated`] law from
+//! The controller a closed-loop Ch. 2–3 run steps: an [`Integrated`] law from
 //! `slung_controllers`, wrapped so that every step leaves a row of diagnostics (the
-//! columns of `control.csv`, docs/trace-format.md) where the run's sampler can read it.
-//!
-//! The sampler of [`crate::run::simulate`] cannot borrow the controller it is stepping,
-//! so the wrapper publishes each step's row through a shared [`ControlTap`]. The last
-//! trace row (at the end time, where no step starts) is filled by [`probe`], which
-//! evaluates the pure law at that state without advancing it.
-//!
-//! [`probe`]: InstrumentedController::probe
-
-use std::cell::RefCell;
-use std::rc::Rc;
+//! columns of `control.csv`, docs/trace-format.md) that the run loop reads through
+//! [`Controller::last_diagnostics`]. The last trace row (at the end time, where no step
+//! starts) is filled by [`Controller::probe_diagnostics`], which evaluates the pure law
+//! at that state without advancing it.
 
 use slung_controllers::{
     ControlError, ControlLaw, Controller, Diagnostics, FlexibleCableController,
@@ -18,50 +11,10 @@ use slung_controllers::{
 };
 use slung_geometry::{link_errors, Vec3};
 use slung_models::VehicleModel;
-use slung_plant::{Input, State};
+use slung_plant::{Input, State, SystemState};
 
-/// One row of controller diagnostics, in the order of
-/// [`InstrumentedController::columns`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct ControlSample {
-    /// The time of the state it was computed at, s.
-    pub t: f64,
-    /// The values (the first is t).
-    pub values: Vec<f64>,
-}
-
-/// The latest row a controller published (shared between the controller and a sampler).
-#[derive(Clone, Debug, Default)]
-pub struct ControlTap(Rc<RefCell<Option<ControlSample>>>);
-
-impl ControlTap {
-    /// The row of the latest step, if it was taken at time `t` (to 1e-9 s).
-    pub fn at(&self, t: f64) -> Option<ControlSample> {
-        self.0
-            .borrow()
-            .as_ref()
-            .filter(|s| (s.t - t).abs() <= 1e-9)
-            .cloned()
-    }
-
-    fn publish(&self, s: ControlSample) {
-        *self.0.borrow_mut() = Some(s);
-    }
-}
-
-/// A controller whose diagnostics can be recorded.
-pub trait InstrumentedController: Controller {
-    /// The names of the values of each [`ControlSample`].
-    fn columns(&self) -> Vec<String>;
-    /// Where each step's row is published.
-    fn tap(&self) -> ControlTap;
-    /// The row the controller would produce at `state` with its current own state,
-    /// without stepping (the law is pure).
-    fn probe(&self, state: &State) -> Result<ControlSample, ControlError>;
-}
-
-/// The own-state columns of a law (adaptive estimates, integrals).
-pub trait OwnColumns: ControlLaw {
+/// The own-state columns of a Ch. 2–3 law (adaptive estimates, integrals).
+pub trait OwnColumns: ControlLaw<Measured = State, Diagnostics = Diagnostics> {
     /// Their names.
     fn own_columns(&self) -> Vec<String>;
     /// Their values for `own`.
@@ -155,23 +108,21 @@ pub struct Instrumented<L: OwnColumns> {
     mixer: Option<RotorMixer>,
     allocation: Option<RotorMixer>,
     model: VehicleModel,
-    tap: ControlTap,
+    /// The row of the last step.
+    row: Vec<f64>,
 }
 
 impl<L: OwnColumns> Instrumented<L> {
     /// `law` for `model`, through `mixer` when given. Rotor thrusts are reported whenever
     /// the model has rotors (unclamped when there is no mixer).
     pub fn new(law: L, mixer: Option<RotorMixer>, model: &VehicleModel) -> Self {
-        let inner = match mixer {
-            Some(m) => Integrated::new(law).with_mixer(m),
-            None => Integrated::new(law),
-        };
+        let inner = Integrated::new(law).with_mixers(vec![mixer]);
         Self {
             inner,
             mixer,
             allocation: model.quadrotor.rotors.as_ref().map(RotorMixer::new),
             model: model.clone(),
-            tap: ControlTap::default(),
+            row: Vec::new(),
         }
     }
 
@@ -190,8 +141,9 @@ impl<L: OwnColumns> Instrumented<L> {
         saturated: bool,
         d: &Diagnostics,
         own: &L::Own,
-    ) -> ControlSample {
-        let mut v = Vec::with_capacity(64);
+        v: &mut Vec<f64>,
+    ) {
+        v.clear();
         let b = &state.body;
         v.push(state.t);
         v.push(d.mode as f64);
@@ -218,7 +170,7 @@ impl<L: OwnColumns> Instrumented<L> {
         v.push(if saturated { 1.0 } else { 0.0 });
         let u: Vec3 = -(b.r.column(2) * applied.f);
         v.extend(u.iter());
-        self.inner.law().own_values(own, &mut v);
+        self.inner.law().own_values(own, v);
         if !state.links.is_empty() {
             let q: Vec<Vec3> = state.links.iter().map(|l| l.q).collect();
             let w: Vec<Vec3> = state.links.iter().map(|l| l.omega).collect();
@@ -227,11 +179,15 @@ impl<L: OwnColumns> Instrumented<L> {
             v.push(e.e_omega);
             v.extend(q.iter().map(|q| q.z.clamp(-1.0, 1.0).acos()));
         }
-        ControlSample {
-            t: state.t,
-            values: v,
-        }
     }
+}
+
+fn vehicle_state<'a>(name: &str, s: &'a SystemState) -> Result<&'a State, ControlError> {
+    s.as_vehicle().ok_or_else(|| ControlError::Failed {
+        name: name.to_string(),
+        t: s.t(),
+        problem: "the measured state is not that of a vehicle with its cable".into(),
+    })
 }
 
 impl<L: OwnColumns> Controller for Instrumented<L> {
@@ -239,27 +195,33 @@ impl<L: OwnColumns> Controller for Instrumented<L> {
         self.inner.name()
     }
 
-    fn step(&mut self, measured: &State, dt: f64) -> Result<Input, ControlError> {
+    fn step(
+        &mut self,
+        measured: &SystemState,
+        dt: f64,
+        inputs: &mut [Input],
+    ) -> Result<(), ControlError> {
+        let state = vehicle_state(self.inner.name(), measured)?;
         let own = self.inner.own_state().clone();
-        let u = self.inner.step(measured, dt)?;
+        self.inner.step(measured, dt, inputs)?;
+        let mut row = std::mem::take(&mut self.row);
         if let Some(r) = self.inner.last_step() {
-            let s = self.sample(
-                measured,
-                &r.commanded,
-                &r.applied,
-                r.rotors,
-                r.saturated,
+            self.sample(
+                state,
+                &r.commanded[0],
+                &r.applied[0],
+                r.rotors[0],
+                r.saturated[0],
                 &r.diagnostics,
                 &own,
+                &mut row,
             );
-            self.tap.publish(s);
         }
-        Ok(u)
+        self.row = row;
+        Ok(())
     }
-}
 
-impl<L: OwnColumns> InstrumentedController for Instrumented<L> {
-    fn columns(&self) -> Vec<String> {
+    fn diagnostic_columns(&self) -> Vec<String> {
         let mut c: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
         c.extend(self.inner.law().own_columns());
         if self.model.link_count() > 0 {
@@ -270,28 +232,33 @@ impl<L: OwnColumns> InstrumentedController for Instrumented<L> {
         c
     }
 
-    fn tap(&self) -> ControlTap {
-        self.tap.clone()
+    fn last_diagnostics(&self) -> Option<&[f64]> {
+        (!self.row.is_empty()).then_some(self.row.as_slice())
     }
 
-    fn probe(&self, state: &State) -> Result<ControlSample, ControlError> {
+    fn probe_diagnostics(&self, measured: &SystemState) -> Result<Option<Vec<f64>>, ControlError> {
+        let state = vehicle_state(self.inner.name(), measured)?;
         let own = self.inner.own_state();
         let out = self.inner.law().evaluate(own, state)?;
+        let commanded = out.inputs[0];
         let (applied, rotors, saturated) = match &self.mixer {
             Some(m) => {
-                let s = m.saturate(&out.input);
+                let s = m.saturate(&commanded);
                 (s.input, Some(s.rotors), s.clamped)
             }
-            None => (out.input, None, false),
+            None => (commanded, None, false),
         };
-        Ok(self.sample(
+        let mut row = Vec::with_capacity(64);
+        self.sample(
             state,
-            &out.input,
+            &commanded,
             &applied,
             rotors,
             saturated,
             &out.diagnostics,
             own,
-        ))
+            &mut row,
+        );
+        Ok(Some(row))
     }
 }

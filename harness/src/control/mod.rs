@@ -7,7 +7,7 @@
 //! * [`references`], [`reference_spec`]: references x_d(t), R_d(t) and their tables;
 //! * [`geometric`], [`cable`]: the two kinds resolved into laws;
 //! * [`instrumented`]: the controller a run steps, recording its diagnostics;
-//! * [`control_trace`]: `control.csv`; [`recorded_run`]: runs that record it;
+//!   [`control_trace`]: `control.csv`;
 //! * [`gain_check`]: Props. 2.2, 2.3 and the eigenvalues of 𝔸 as a report.
 
 pub mod cable;
@@ -18,15 +18,34 @@ pub mod file;
 pub mod gain_check;
 pub mod geometric;
 pub mod instrumented;
-pub mod recorded_run;
 pub mod reference_spec;
 pub mod references;
 
-use slung_controllers::RotorMixer;
+use slung_controllers::{Controller, OpenLoopSchedule, RotorMixer};
 use slung_models::VehicleModel;
 
-use crate::scenario::ControlSpec;
+use crate::scenario::{ControlSpec, VehicleScenario};
 use file::{ControllerSection, MixerChoice};
+
+/// The controller a vehicle scenario asks for, at its initial own state: its open-loop
+/// schedule, or its closed-loop law with the diagnostics of `control.csv`
+/// ([`instrumented::Instrumented`]).
+pub fn controller_for(scenario: &VehicleScenario) -> Box<dyn Controller> {
+    let model = &scenario.model;
+    match &scenario.control {
+        ControlSpec::OpenLoop(s) => Box::new(OpenLoopSchedule::clone(s)),
+        ControlSpec::Geometric(g) => Box::new(instrumented::Instrumented::new(
+            g.law.clone(),
+            g.mixer,
+            model,
+        )),
+        ControlSpec::FlexibleCable(c) => Box::new(instrumented::Instrumented::new(
+            c.law.clone(),
+            c.mixer,
+            model,
+        )),
+    }
+}
 
 /// The rotor mixer `choice` asks for on `model`.
 pub fn mixer(
@@ -96,7 +115,7 @@ pub fn resolve(
 mod tests {
     use std::path::Path;
 
-    use crate::scenario::{ControlSpec, Scenario};
+    use crate::scenario::{ControlSpec, VehicleScenario};
 
     const HEAD: &str = r#"
 duration = 0.1
@@ -120,8 +139,9 @@ mode = "position"
 position = { kind = "hover", x = [0.0, 0.0, 0.0] }
 "#;
 
-    fn parse(text: &str) -> Result<Scenario, String> {
-        Scenario::parse(&format!("{HEAD}{text}"), Path::new("s.toml")).map_err(|e| e.to_string())
+    fn parse(text: &str) -> Result<VehicleScenario, String> {
+        VehicleScenario::parse(&format!("{HEAD}{text}"), Path::new("s.toml"))
+            .map_err(|e| e.to_string())
     }
 
     fn rejected(text: &str, needle: &str) {
@@ -245,7 +265,7 @@ position = { kind = "hover", x = [0.0, 0.0, 0.0] }
             "rotors = { arm_length = 0.169, torque_coefficient = 0.1056, thrust_max = 3.2 }\n",
             "",
         );
-        let e = Scenario::parse(&no_rotors, Path::new("s.toml"))
+        let e = VehicleScenario::parse(&no_rotors, Path::new("s.toml"))
             .unwrap_err()
             .to_string();
         assert!(e.contains("the model has no rotors"), "{e}");

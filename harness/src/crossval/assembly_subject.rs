@@ -5,14 +5,13 @@
 
 use slung_geometry::{exp_so3, project_tangent, Vec3};
 
-use super::quantities::{assembly_sample, Layout, Sample};
+use super::quantities::{sample, Layout, Sample};
 use super::sensitivity::{tilt, INERTIA_CHANGE, TILT};
 use super::study::Subject;
-use crate::assembly::{
-    build_plant_with, control_columns, engine_equivalent, simulate, AssemblyScenario,
-};
+use crate::assembly::{build_plant_with, engine_equivalent, AssemblyScenario};
 use crate::plants::PlantKind;
-use crate::HarnessError;
+use crate::run::simulate;
+use crate::{HarnessError, Scenario};
 
 /// An assembly scenario to cross-validate.
 pub struct AssemblySubject<'a> {
@@ -28,12 +27,20 @@ fn run(
     model: &slung_models::PayloadAssembly,
     substeps: usize,
 ) -> Result<Vec<Sample>, HarnessError> {
+    let plant_model = &slung_models::System::Assembly(model.clone());
     let mut plant = build_plant_with(kind, s, model, substeps)?;
+    let mut controller = s.controller();
     let mut out = Vec::new();
-    simulate(s, plant.as_mut(), false, |state, inputs, c| {
-        out.push(assembly_sample(model, state, inputs, c.unwrap_or(&[])));
-        Ok(())
-    })?;
+    simulate(
+        &s.grid(),
+        plant.as_mut(),
+        controller.as_mut(),
+        false,
+        |state, inputs, c| {
+            out.push(sample(plant_model, state, inputs, c.unwrap_or(&[])));
+            Ok(())
+        },
+    )?;
     Ok(out)
 }
 
@@ -114,7 +121,8 @@ impl Subject for AssemblySubject<'_> {
         )
     }
     fn control_columns(&self) -> Option<Vec<String>> {
-        control_columns(self.scenario)
+        let c = self.scenario.controller().diagnostic_columns();
+        (!c.is_empty()).then_some(c)
     }
     fn truncated(&self) -> bool {
         self.truncated

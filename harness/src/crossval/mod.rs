@@ -15,8 +15,8 @@ mod study;
 pub use assembly_subject::AssemblySubject;
 pub use outcomes::{compare_outcomes, outcomes, OutcomeKind, OutcomeResult, SETTLING_BAND};
 pub use quantities::{
-    assembly_sample, compare, components, quantities, quantity_names, vehicle_sample, BodyKind,
-    BodySample, Kind, Layout, Orientation, Quantity, Sample, Shape,
+    compare, components, quantities, quantity_names, sample, BodyKind, BodySample, Kind, Layout,
+    Orientation, Quantity, Sample, Shape,
 };
 pub use report::write_report;
 pub use sensitivity::{sensitivity, tilt, vehicle_variants, Sensitivity, INERTIA_CHANGE, TILT};

@@ -5,8 +5,8 @@
 //! same code.
 
 use slung_geometry::{log_so3, Mat3, Vec3};
-use slung_models::{PayloadAssembly, VehicleModel};
-use slung_plant::{AssemblyState, Input, State};
+use slung_models::{PayloadAssembly, System, VehicleModel};
+use slung_plant::{AssemblyState, Input, State, SystemState};
 
 /// What a compared quantity is, which fixes its unit and default tolerance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,6 +89,14 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// The layout of a system of either kind.
+    pub fn of(model: &System) -> Self {
+        match model {
+            System::Vehicle(m) => Self::vehicle(m),
+            System::Assembly(m) => Self::assembly(m),
+        }
+    }
+
     /// A quadrotor with its cable: the vehicle, then links vehicle to payload.
     pub fn vehicle(model: &VehicleModel) -> Self {
         let mut bodies = vec![(model.quadrotor.name.clone(), BodyKind::Rigid)];
@@ -185,7 +193,7 @@ fn angle_between(a: &Vec3, b: &Vec3) -> f64 {
 }
 
 /// The sample of a single vehicle's state.
-pub fn vehicle_sample(model: &VehicleModel, s: &State, input: &Input, control: &[f64]) -> Sample {
+fn vehicle_sample(model: &VehicleModel, s: &State, input: &Input, control: &[f64]) -> Sample {
     let mut bodies = vec![BodySample {
         x: s.body.x,
         v: s.body.v,
@@ -214,7 +222,7 @@ pub fn vehicle_sample(model: &VehicleModel, s: &State, input: &Input, control: &
 }
 
 /// The sample of an assembly's state, in the order of [`Layout::assembly`].
-pub fn assembly_sample(
+fn assembly_sample(
     model: &PayloadAssembly,
     s: &AssemblyState,
     inputs: &[Input],
@@ -255,6 +263,26 @@ pub fn assembly_sample(
         bodies,
         inputs: inputs.to_vec(),
         control: control.to_vec(),
+    }
+}
+
+/// The sample of a state of either kind, in the order of [`Layout::of`] its model.
+pub fn sample(model: &System, s: &SystemState, inputs: &[Input], control: &[f64]) -> Sample {
+    match (model, s) {
+        (System::Vehicle(m), SystemState::Vehicle(s)) => vehicle_sample(
+            m,
+            s,
+            &inputs.first().copied().unwrap_or_else(Input::zero),
+            control,
+        ),
+        (System::Assembly(m), SystemState::Assembly(s)) => assembly_sample(m, s, inputs, control),
+        // A state of another kind than its model has no bodies to compare.
+        _ => Sample {
+            t: s.t(),
+            bodies: Vec::new(),
+            inputs: inputs.to_vec(),
+            control: control.to_vec(),
+        },
     }
 }
 

@@ -5,7 +5,7 @@
 use slung_geometry::{exp_so3, project_tangent, Vec3};
 
 use super::quantities::{compare, Sample};
-use crate::scenario::Scenario;
+use crate::scenario::VehicleScenario;
 
 /// Initial tilt of the last link, rad.
 pub const TILT: f64 = 1e-9;
@@ -26,8 +26,8 @@ pub struct Sensitivity {
 /// [`TILT`] about b₁ (a closed loop that tumbles or saturates can be as sensitive to it as
 /// a chain is to its last link), the last link tilted by [`TILT`], and every link inertia
 /// (as the engine has it) changed by [`INERTIA_CHANGE`].
-pub fn vehicle_variants(scenario: &Scenario) -> Vec<(String, Scenario)> {
-    let mut variants: Vec<(String, Scenario)> = Vec::new();
+pub fn vehicle_variants(scenario: &VehicleScenario) -> Vec<(String, VehicleScenario)> {
+    let mut variants: Vec<(String, VehicleScenario)> = Vec::new();
     {
         let mut s = scenario.clone();
         s.initial.body.r *= exp_so3(&(Vec3::x() * TILT));
@@ -53,6 +53,7 @@ pub fn vehicle_variants(scenario: &Scenario) -> Vec<(String, Scenario)> {
             l.inertia *= 1.0 + INERTIA_CHANGE;
             l.axial_inertia *= 1.0 + INERTIA_CHANGE;
         }
+        s.system = slung_models::System::Vehicle(s.model.clone());
         variants.push((format!("link inertias × {}", 1.0 + INERTIA_CHANGE), s));
     }
     variants

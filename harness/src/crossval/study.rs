@@ -5,14 +5,13 @@ use slung_plant::{Plant, PlantError};
 
 use super::outcomes::{compare_outcomes, outcomes, OutcomeResult};
 use super::quantities::{
-    compare, component_distance, components, quantities as quantity_list, vehicle_sample, Kind,
-    Layout, Sample,
+    compare, component_distance, components, quantities as quantity_list, sample, Kind, Layout,
+    Sample,
 };
 use super::sensitivity::{sensitivity, vehicle_variants, Sensitivity};
-use crate::control::recorded_run::simulate_with_control;
-use crate::run::instrumented_controller_for;
-use crate::scenario::Scenario;
-use crate::HarnessError;
+use crate::run::simulate;
+use crate::scenario::VehicleScenario;
+use crate::{HarnessError, Scenario};
 
 /// What a study compares: one system (a vehicle scenario, an assembly scenario), its
 /// reference runs and its engine runs, all as [`Sample`]s in the order of its layout.
@@ -97,7 +96,7 @@ pub struct StudyOptions {
 
 impl StudyOptions {
     /// The scenario's `[crossval]` options.
-    pub fn from_scenario(s: &Scenario) -> Self {
+    pub fn from_scenario(s: &VehicleScenario) -> Self {
         Self::from_crossval(&s.crossval)
     }
 
@@ -191,13 +190,23 @@ pub struct Study {
 }
 
 /// Samples of `scenario` on `plant`, with the controller's diagnostics.
-pub fn samples(scenario: &Scenario, plant: &mut dyn Plant) -> Result<Vec<Sample>, HarnessError> {
+pub fn samples(
+    scenario: &VehicleScenario,
+    plant: &mut dyn Plant,
+) -> Result<Vec<Sample>, HarnessError> {
     let mut out = Vec::new();
-    let model = scenario.model.clone();
-    simulate_with_control(scenario, plant, false, |s, u, c| {
-        out.push(vehicle_sample(&model, s, u, c.unwrap_or(&[])));
-        Ok(())
-    })?;
+    let model = plant.model().clone();
+    let mut controller = crate::control::controller_for(scenario);
+    simulate(
+        &scenario.grid(),
+        plant,
+        controller.as_mut(),
+        false,
+        |s, u, c| {
+            out.push(sample(&model, s, u, c.unwrap_or(&[])));
+            Ok(())
+        },
+    )?;
     Ok(out)
 }
 
@@ -210,15 +219,16 @@ fn observed_order(coarse: f64, fine: f64, ratio: f64, floor: f64) -> Option<f64>
 }
 
 /// Builds the engine plant of a scenario at a given substep count.
-pub type EngineBuilder<'a> = &'a dyn Fn(&Scenario, usize) -> Result<Box<dyn Plant>, PlantError>;
+pub type EngineBuilder<'a> =
+    &'a dyn Fn(&VehicleScenario, usize) -> Result<Box<dyn Plant>, PlantError>;
 
 /// A vehicle scenario as a [`Subject`]: `reference` simulates a scenario on the
 /// reference plant, `engine` builds the engine plant of a scenario at a substep count.
 pub struct VehicleSubject<'a> {
     /// The scenario.
-    pub scenario: &'a Scenario,
+    pub scenario: &'a VehicleScenario,
     /// The reference simulation of a (possibly perturbed) scenario.
-    pub reference: &'a dyn Fn(&Scenario) -> Result<Vec<Sample>, PlantError>,
+    pub reference: &'a dyn Fn(&VehicleScenario) -> Result<Vec<Sample>, PlantError>,
     /// The engine plant at a substep count.
     pub engine: EngineBuilder<'a>,
     /// True when `scenario` was cut short of its file's duration (at the horizon).
@@ -252,7 +262,8 @@ impl Subject for VehicleSubject<'_> {
         samples(self.scenario, plant.as_mut())
     }
     fn control_columns(&self) -> Option<Vec<String>> {
-        instrumented_controller_for(self.scenario).map(|c| c.columns())
+        let c = crate::control::controller_for(self.scenario).diagnostic_columns();
+        (!c.is_empty()).then_some(c)
     }
     fn truncated(&self) -> bool {
         self.truncated
@@ -261,9 +272,9 @@ impl Subject for VehicleSubject<'_> {
 
 /// Runs the study of a vehicle scenario (see [`VehicleSubject`]).
 pub fn run_study(
-    scenario: &Scenario,
+    scenario: &VehicleScenario,
     options: &StudyOptions,
-    reference: &dyn Fn(&Scenario) -> Result<Vec<Sample>, PlantError>,
+    reference: &dyn Fn(&VehicleScenario) -> Result<Vec<Sample>, PlantError>,
     engine: EngineBuilder<'_>,
 ) -> Result<Study, HarnessError> {
     study(

@@ -5,23 +5,23 @@
 
 use std::path::PathBuf;
 
-use slung_harness::control::recorded_run::{run_recorded, RecordedRun};
 use slung_harness::plants::PlantKind;
-use slung_harness::scenario::Scenario;
+use slung_harness::recorded_run::{run_recorded, RecordedRun};
+use slung_harness::scenario::VehicleScenario;
 use slung_harness::HarnessError;
 use slung_plant::PlantError;
 
 /// scenarios/`name`.toml.
-pub fn load(name: &str) -> Scenario {
+pub fn load(name: &str) -> VehicleScenario {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("..")
         .join("scenarios")
         .join(format!("{name}.toml"));
-    Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    VehicleScenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// `s` run for `duration` s instead (same grid, same output step).
-pub fn with_duration(s: &Scenario, duration: f64) -> Scenario {
+pub fn with_duration(s: &VehicleScenario, duration: f64) -> VehicleScenario {
     let mut s = s.clone();
     s.duration = duration;
     s.steps = (duration / s.control_step).round() as usize;
@@ -29,14 +29,14 @@ pub fn with_duration(s: &Scenario, duration: f64) -> Scenario {
 }
 
 /// `s` with a trace row at every control step.
-pub fn full_rate(s: &Scenario) -> Scenario {
+pub fn full_rate(s: &VehicleScenario) -> VehicleScenario {
     let mut s = s.clone();
     s.output_every = 1;
     s
 }
 
 /// The run on the analytic plant.
-pub fn analytic(s: &Scenario) -> RecordedRun {
+pub fn analytic(s: &VehicleScenario) -> RecordedRun {
     run_recorded(s, PlantKind::Analytic).unwrap_or_else(|e| panic!("{}: {e}", s.name))
 }
 

@@ -1,7 +1,4 @@
 use slung_geometry::Vec3;
-use slung_models::PayloadAssembly;
-
-use crate::{AssemblyState, Input, PlantError};
 
 /// Fixed disturbances of an assembly (thesis §4.5, rod case): a force on each vehicle
 /// (inertial, N) and a moment on each vehicle (its body frame, N m), the Δ_x, Δ_R of
@@ -30,21 +27,4 @@ impl AssemblyDisturbance {
             .copied()
             .unwrap_or_else(Vec3::zeros)
     }
-}
-
-/// A simulator of one [`PayloadAssembly`] (thesis Ch. 4): the analytic plant and the
-/// rapier plant both implement it. The counterpart of [`Plant`](crate::Plant) for
-/// several vehicles; inputs come one per vehicle, in model order.
-pub trait AssemblyPlant {
-    /// A short name for reports and traces ("analytic", "rapier").
-    fn name(&self) -> &'static str;
-
-    /// The immutable model being simulated.
-    fn model(&self) -> &PayloadAssembly;
-
-    /// The current state, in the thesis frame.
-    fn state(&self) -> AssemblyState;
-
-    /// Advances by `dt` seconds with `inputs[i]` held on vehicle i over the whole step.
-    fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError>;
 }
