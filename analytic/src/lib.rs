@@ -14,6 +14,7 @@ mod chain_tension;
 mod energy;
 mod lie_rk4;
 mod rates;
+mod rkmk4;
 pub use lie_rk4::LieRk4;
 mod mass_coefficients;
 mod plant;

@@ -1,22 +1,18 @@
-//! RKMK4 on SO(3) × ℝ³ × SO(3)ⁿ × (S²)^{Σnᵢ} (with the velocities in ℝ³): the scheme of
-//! the Ch. 3 plant (`crate::LieRk4`, docs/derivation-ch3.md §6) for the assembly state.
-//!
-//! A step writes R₀ = R₀⁰ exp(û₀), Rᵢ = Rᵢ⁰ exp(ûᵢ) (body generators, Ṙ = RΩ̂) and
-//! q_ij = exp(û_ij) q_ij⁰ (inertial generators, q̇ = ω̂q), the vector parts as sums, and
-//! integrates the algebra coordinates u from 0 with the classical RK4 tableau and the
-//! exact dexp⁻¹ of so(3). Rotations and link directions are only ever multiplied by
-//! exponentials, so they stay on SO(3) and S² to round-off. After the step each ω_ij is
-//! projected on the tangent plane of the new q_ij (an O(h⁵) change), so q·ω = 0 holds to
-//! round-off too.
+//! The RKMK4 of [`crate::rkmk4`] on the assembly state SO(3) × ℝ³ × SO(3)ⁿ × (S²)^{Σnᵢ}
+//! (with the velocities in ℝ³): R₀ = R₀⁰ exp(û₀) and Rᵢ = Rᵢ⁰ exp(ûᵢ) are both
+//! body-trivialised, q_ij = exp(û_ij) q_ij⁰. The exponentials and dexp⁻¹ are the series of
+//! `small_angle` (why: libm's sin, cos and tan were a fifth of an assembly step), and an
+//! evaluation can fail (a singular payload system).
 
-use slung_geometry::{project_tangent, Vec3};
-use slung_plant::{AssemblyState, Input, PlantError};
+use slung_geometry::Vec3;
+use slung_plant::{AssemblyState, Input, LinkState, PlantError};
 
 use super::accelerations::AssemblyField;
 use super::prepared::Flat;
 use super::small_angle::{
     dexp_inv_small as dexp_inv, exp_s2_small as exp_s2, exp_so3_small as exp_so3,
 };
+use crate::rkmk4::{LieGroupState, Rkmk4};
 
 /// The rates of every state component, as the Lie-algebra generators that move it.
 #[derive(Clone, Debug, Default)]
@@ -50,24 +46,48 @@ impl AssemblyRates {
 
 /// The stepper with its stage buffers (allocated once per plant).
 #[derive(Clone, Debug)]
-pub(crate) struct AssemblyLieRk4 {
-    k: [AssemblyRates; 4],
-    flat: Flat,
-    stage: AssemblyState,
-}
+pub(crate) struct AssemblyLieRk4(Rkmk4<AssemblyState>);
 
 impl AssemblyLieRk4 {
     pub fn new(field: &AssemblyField, template: &AssemblyState) -> Self {
         let n = field.prepared.model.carriers.len();
         let links = field.prepared.link_count();
-        Self {
-            k: std::array::from_fn(|_| AssemblyRates::sized(n, links)),
-            flat: Flat::sized(&field.prepared),
-            stage: template.clone(),
-        }
+        Self(Rkmk4::new(
+            template,
+            AssemblyRates::sized(n, links),
+            Flat::sized(&field.prepared),
+        ))
     }
 
-    /// The rates at `state` into `out`.
+    /// Advances `state` by `h` under `inputs`; returns the work of the inputs and
+    /// disturbances over the step (their power integrated with the same stages).
+    pub fn step(
+        &mut self,
+        field: &mut AssemblyField,
+        state: &mut AssemblyState,
+        inputs: &[Input],
+        h: f64,
+    ) -> Result<f64, PlantError> {
+        self.0.step(field, state, inputs, h)
+    }
+}
+
+impl LieGroupState for AssemblyState {
+    type Rates = AssemblyRates;
+    type Field = AssemblyField;
+    /// The accelerations of one solve.
+    type Scratch = Flat;
+    type Input = [Input];
+    type Error = PlantError;
+
+    fn time(&self) -> f64 {
+        self.t
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.t = t;
+    }
+
     fn evaluate(
         field: &mut AssemblyField,
         flat: &mut Flat,
@@ -104,121 +124,70 @@ impl AssemblyLieRk4 {
         Ok(())
     }
 
-    /// Advances `state` by `h` under `inputs`; returns the work of the inputs and
-    /// disturbances over the step (their power integrated with the same stages).
-    pub fn step(
-        &mut self,
-        field: &mut AssemblyField,
-        state: &mut AssemblyState,
-        inputs: &[Input],
-        h: f64,
-    ) -> Result<f64, PlantError> {
-        let c = [0.0, 0.5, 0.5, 1.0];
-        for s in 0..4 {
-            let (prev, rest) = self.k.split_at_mut(s);
-            let out = &mut rest[0];
-            if s == 0 {
-                Self::evaluate(field, &mut self.flat, state, inputs, out)?;
-            } else {
-                let kp = &prev[s - 1];
-                let scale = c[s] * h;
-                apply(state, kp, scale, &mut self.stage);
-                self.stage.t = state.t + scale;
-                Self::evaluate(field, &mut self.flat, &self.stage, inputs, out)?;
-                to_algebra(kp, scale, out);
+    fn to_algebra(k: &AssemblyRates, scale: f64, out: &mut AssemblyRates) {
+        out.r_generator = dexp_inv(&(-k.r_generator * scale), &out.r_generator);
+        for i in 0..out.vehicle_r_generator.len() {
+            out.vehicle_r_generator[i] = dexp_inv(
+                &(-k.vehicle_r_generator[i] * scale),
+                &out.vehicle_r_generator[i],
+            );
+        }
+        for g in 0..out.q_generator.len() {
+            out.q_generator[g] = dexp_inv(&(k.q_generator[g] * scale), &out.q_generator[g]);
+        }
+    }
+
+    fn apply(&self, k: &AssemblyRates, scale: f64, out: &mut AssemblyState) {
+        let (b, o) = (&self.payload, &mut out.payload);
+        o.x = b.x + k.x_dot * scale;
+        o.v = b.v + k.v_dot * scale;
+        o.r = b.r * exp_so3(&(k.r_generator * scale));
+        o.omega = b.omega + k.omega_dot * scale;
+        let mut g = 0;
+        for (i, (bc, oc)) in self
+            .carriers
+            .iter()
+            .zip(out.carriers.iter_mut())
+            .enumerate()
+        {
+            oc.r = bc.r * exp_so3(&(k.vehicle_r_generator[i] * scale));
+            oc.omega = bc.omega + k.vehicle_omega_dot[i] * scale;
+            for (bl, ol) in bc.links.iter().zip(oc.links.iter_mut()) {
+                ol.q = exp_s2(&(k.q_generator[g] * scale), &bl.q);
+                ol.omega = bl.omega + k.link_omega_dot[g] * scale;
+                g += 1;
             }
         }
-        let (k0, rest) = self.k.split_at_mut(1);
-        let k0 = &mut k0[0];
-        let (k1, k2, k3) = (&rest[0], &rest[1], &rest[2]);
-        let comb = |a: Vec3, b: Vec3, c: Vec3, d: Vec3| (a + (b + c) * 2.0 + d) / 6.0;
-        k0.x_dot = comb(k0.x_dot, k1.x_dot, k2.x_dot, k3.x_dot);
-        k0.v_dot = comb(k0.v_dot, k1.v_dot, k2.v_dot, k3.v_dot);
-        k0.r_generator = comb(
-            k0.r_generator,
-            k1.r_generator,
-            k2.r_generator,
-            k3.r_generator,
-        );
-        k0.omega_dot = comb(k0.omega_dot, k1.omega_dot, k2.omega_dot, k3.omega_dot);
-        for i in 0..k0.vehicle_r_generator.len() {
-            k0.vehicle_r_generator[i] = comb(
-                k0.vehicle_r_generator[i],
-                k1.vehicle_r_generator[i],
-                k2.vehicle_r_generator[i],
-                k3.vehicle_r_generator[i],
-            );
-            k0.vehicle_omega_dot[i] = comb(
-                k0.vehicle_omega_dot[i],
-                k1.vehicle_omega_dot[i],
-                k2.vehicle_omega_dot[i],
-                k3.vehicle_omega_dot[i],
-            );
-        }
-        for g in 0..k0.q_generator.len() {
-            k0.q_generator[g] = comb(
-                k0.q_generator[g],
-                k1.q_generator[g],
-                k2.q_generator[g],
-                k3.q_generator[g],
-            );
-            k0.link_omega_dot[g] = comb(
-                k0.link_omega_dot[g],
-                k1.link_omega_dot[g],
-                k2.link_omega_dot[g],
-                k3.link_omega_dot[g],
-            );
-        }
-        let work = h * (k0.power + 2.0 * (k1.power + k2.power) + k3.power) / 6.0;
-        let t_next = state.t + h;
-        apply(state, k0, h, &mut self.stage);
-        std::mem::swap(state, &mut self.stage);
-        state.t = t_next;
-        for c in &mut state.carriers {
-            for l in &mut c.links {
-                l.omega = project_tangent(&l.q, &l.omega);
-            }
-        }
-        Ok(work)
     }
-}
 
-/// Turns the rates at a stage with algebra coordinates u = scale·k into u̇ in place:
-/// u̇ = dexp⁻¹_{−u}(Ω) for the body-trivialised rotations, dexp⁻¹_u(ω) for the links.
-fn to_algebra(k: &AssemblyRates, scale: f64, out: &mut AssemblyRates) {
-    out.r_generator = dexp_inv(&(-k.r_generator * scale), &out.r_generator);
-    for i in 0..out.vehicle_r_generator.len() {
-        out.vehicle_r_generator[i] = dexp_inv(
-            &(-k.vehicle_r_generator[i] * scale),
-            &out.vehicle_r_generator[i],
-        );
+    fn components(r: &AssemblyRates) -> impl Iterator<Item = &Vec3> {
+        [&r.x_dot, &r.v_dot, &r.r_generator, &r.omega_dot]
+            .into_iter()
+            .chain(&r.vehicle_r_generator)
+            .chain(&r.vehicle_omega_dot)
+            .chain(&r.q_generator)
+            .chain(&r.link_omega_dot)
     }
-    for g in 0..out.q_generator.len() {
-        out.q_generator[g] = dexp_inv(&(k.q_generator[g] * scale), &out.q_generator[g]);
-    }
-}
 
-/// `out` = the state reached from `base` by the algebra coordinates u = scale·k.
-fn apply(base: &AssemblyState, k: &AssemblyRates, scale: f64, out: &mut AssemblyState) {
-    out.t = base.t;
-    let (b, o) = (&base.payload, &mut out.payload);
-    o.x = b.x + k.x_dot * scale;
-    o.v = b.v + k.v_dot * scale;
-    o.r = b.r * exp_so3(&(k.r_generator * scale));
-    o.omega = b.omega + k.omega_dot * scale;
-    let mut g = 0;
-    for (i, (bc, oc)) in base
-        .carriers
-        .iter()
-        .zip(out.carriers.iter_mut())
-        .enumerate()
-    {
-        oc.r = bc.r * exp_so3(&(k.vehicle_r_generator[i] * scale));
-        oc.omega = bc.omega + k.vehicle_omega_dot[i] * scale;
-        for (bl, ol) in bc.links.iter().zip(oc.links.iter_mut()) {
-            ol.q = exp_s2(&(k.q_generator[g] * scale), &bl.q);
-            ol.omega = bl.omega + k.link_omega_dot[g] * scale;
-            g += 1;
-        }
+    fn components_mut(r: &mut AssemblyRates) -> impl Iterator<Item = &mut Vec3> {
+        [
+            &mut r.x_dot,
+            &mut r.v_dot,
+            &mut r.r_generator,
+            &mut r.omega_dot,
+        ]
+        .into_iter()
+        .chain(&mut r.vehicle_r_generator)
+        .chain(&mut r.vehicle_omega_dot)
+        .chain(&mut r.q_generator)
+        .chain(&mut r.link_omega_dot)
+    }
+
+    fn power(r: &AssemblyRates) -> f64 {
+        r.power
+    }
+
+    fn links_mut(&mut self) -> impl Iterator<Item = &mut LinkState> {
+        self.carriers.iter_mut().flat_map(|c| c.links.iter_mut())
     }
 }
