@@ -21,6 +21,8 @@ use slung_geometry::Vec3;
 use slung_models::{VehicleModel, GRAVITY};
 use slung_plant::State;
 
+use crate::sphere::tangent_basis;
+
 type Mat3 = Matrix3<f64>;
 
 /// Per-link results of the backward pass that the forward pass needs.
@@ -58,22 +60,6 @@ impl Default for LinkPass {
 pub struct ChainSolver {
     pass: Vec<LinkPass>,
     residual: f64,
-}
-
-/// An orthonormal basis (s₁, s₂) of the plane perpendicular to the unit vector `q`.
-fn tangent_basis(q: &Vec3) -> Matrix3x2<f64> {
-    // Cross with the coordinate axis least aligned with q: well conditioned everywhere.
-    let a = q.abs();
-    let axis = if a.x <= a.y && a.x <= a.z {
-        Vec3::x()
-    } else if a.y <= a.z {
-        Vec3::y()
-    } else {
-        Vec3::z()
-    };
-    let s1 = q.cross(&axis).normalize();
-    let s2 = q.cross(&s1);
-    Matrix3x2::from_columns(&[s1, s2])
 }
 
 impl ChainSolver {
@@ -118,7 +104,8 @@ impl ChainSolver {
             let a_hat = id * link.mass + a_below;
             let c = e3g * link.mass + b_below;
             let rhs = c + a_hat * q * (l * w2);
-            let s = tangent_basis(&q);
+            let (s1, s2) = tangent_basis(&q);
+            let s = Matrix3x2::from_columns(&[s1, s2]);
             let as_ = a_hat * s;
             let d = Matrix2::identity() * link.inertia + s.transpose() * as_ * (l * l);
             let d_inv = d.try_inverse().unwrap_or_else(|| Matrix2::repeat(f64::NAN));

@@ -15,6 +15,7 @@ mod energy;
 mod lie_rk4;
 mod rates;
 mod rkmk4;
+mod sphere;
 pub use lie_rk4::LieRk4;
 mod mass_coefficients;
 mod plant;

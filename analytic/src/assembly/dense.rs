@@ -21,7 +21,8 @@ use slung_geometry::{hat, Vec3};
 use slung_models::GRAVITY;
 use slung_plant::AssemblyState;
 
-use super::prepared::{tangent_basis, Flat, Prepared};
+use super::prepared::{Flat, Prepared};
+use crate::sphere::tangent_basis;
 
 /// Scratch of the dense solve.
 #[derive(Clone, Debug)]

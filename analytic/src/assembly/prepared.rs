@@ -199,18 +199,3 @@ pub(crate) fn vehicle_attitudes(
         out[i] = p.vehicle_inertia_inv[i] * (m - c.omega.cross(&(j * c.omega)));
     }
 }
-
-/// An orthonormal basis (s₁, s₂ = q × s₁) of the plane perpendicular to the unit `q`.
-pub(crate) fn tangent_basis(q: &Vec3) -> (Vec3, Vec3) {
-    // Cross with the axis least aligned with q: well conditioned for every q.
-    let a = q.abs();
-    let axis = if a.x <= a.y && a.x <= a.z {
-        Vec3::x()
-    } else if a.y <= a.z {
-        Vec3::y()
-    } else {
-        Vec3::z()
-    };
-    let s1 = q.cross(&axis).normalize();
-    (s1, q.cross(&s1))
-}
