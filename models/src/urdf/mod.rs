@@ -29,7 +29,6 @@
 
 mod assembly_build;
 mod assembly_ext;
-mod assembly_tree;
 mod build;
 mod extension;
 mod source;
@@ -122,7 +121,7 @@ fn parse_assembly(text: &str, file: &str, fallback_name: &str) -> Result<UrdfAss
     let ext = assembly_ext::read(&doc, &ix)?;
     let robot = urdf_rs::read_from_string(text)
         .map_err(|e| ix.err(None, "", format!("not a valid URDF (urdf-rs): {e}")))?;
-    let tree = assembly_tree::tree(&robot, &ix)?;
+    let tree = tree::assembly_tree(&robot, &ix)?;
     let model = assembly_build::payload_assembly(&robot, &ix, &ext, &tree, fallback_name)?;
     let name = |j: usize| robot.joints[j].name.clone();
     Ok(UrdfAssembly {

@@ -1,25 +1,51 @@
-//! The joint tree of a slung vehicle: one root link (the quadrotor) and a single chain of
-//! joints below it (an assembly's tree, rooted at the payload, is read by `assembly_tree`
-//! on the same [`Structure`]). Anything else (a joint to a missing link, a cycle, a second root, a
-//! branch) is an error that names the joint or link and its line.
+//! The joint tree of a slung URDF file, checked and ordered into cables.
+//!
+//! Both kinds of file are one tree of spherical joints: a vehicle (thesis Ch. 2–3) is
+//! the quadrotor at the root with one cable chain below it ([`chain`]); a payload
+//! assembly (Ch. 4) is the payload at the root with one cable chain per vehicle, each
+//! ending at its quadrotor ([`assembly_tree`]). What they share is checked once here:
+//! the tree itself ([`structure`]: a joint to a missing link, a cycle, a second root) and
+//! the rule that a cable is a chain, one joint below each link ([`cable_below`]). Every
+//! error names the joint or link and its line.
 
 use std::collections::HashMap;
 
 use super::source::{joint_el, link_el, Index};
 use crate::ModelError;
 
-/// The chain, root first: the root link's index in `robot.links`, then for each cable
-/// link the index of the joint above it and of the link.
+/// One step along a cable: the joint and the link below it (indices into
+/// `robot.joints` and `robot.links`).
+pub(crate) type Step = (usize, usize);
+
+/// A vehicle's cable, root first: the root link's index in `robot.links` (the
+/// quadrotor), then for each cable link the joint above it and the link.
 #[derive(Debug)]
 pub(crate) struct Chain {
     pub root: usize,
-    pub steps: Vec<(usize, usize)>,
+    pub steps: Vec<Step>,
+}
+
+/// One cable of an assembly, from the payload outward: (joint, child link) per step; the
+/// last child is the quadrotor, the others are the cable links n, n − 1, …, 1 (none is an
+/// error of the build, which first tells a cable that ends at a point mass from a
+/// vehicle hung directly on the payload).
+#[derive(Debug)]
+pub(crate) struct Branch {
+    pub steps: Vec<Step>,
+}
+
+/// An assembly: the payload (root) and its cables in document order of their first
+/// joints.
+#[derive(Debug)]
+pub(crate) struct AssemblyTree {
+    pub root: usize,
+    pub branches: Vec<Branch>,
 }
 
 /// The parent/child structure of a joint tree with one root, checked (no joint to a
 /// missing link, no cycle, no second root).
 #[derive(Debug)]
-pub(crate) struct Structure {
+struct Structure {
     /// The root link.
     pub root: usize,
     /// The joints below each link, in document order.
@@ -30,37 +56,84 @@ pub(crate) struct Structure {
 
 /// Orders the links of `robot` into the vehicle chain.
 pub(crate) fn chain(robot: &urdf_rs::Robot, ix: &Index) -> Result<Chain, ModelError> {
-    let Structure {
-        root,
-        child_joints,
-        ends,
-    } = structure(robot, ix, "quadrotor")?;
+    let s = structure(robot, ix, "quadrotor")?;
+    let steps = cable_below(
+        robot,
+        ix,
+        &s,
+        s.root,
+        "a slung vehicle is one chain of cable links below the quadrotor, so each link has \
+         at most one joint below it",
+    )?;
+    Ok(Chain {
+        root: s.root,
+        steps,
+    })
+}
+
+/// Orders the links of `robot` into an assembly tree: each joint below the payload
+/// starts one cable, a chain payload → link nᵢ → … → link 1 → quadrotor that ends at a
+/// leaf.
+pub(crate) fn assembly_tree(
+    robot: &urdf_rs::Robot,
+    ix: &Index,
+) -> Result<AssemblyTree, ModelError> {
+    let s = structure(robot, ix, "payload")?;
+    let root_name = &robot.links[s.root].name;
+    if s.child_joints[s.root].is_empty() {
+        return Err(ix.err(
+            ix.link_line(root_name),
+            link_el(root_name),
+            "the payload (the root link) carries no cable: an assembly has one joint below \
+             the payload per quadrotor",
+        ));
+    }
+    let mut branches = Vec::with_capacity(s.child_joints[s.root].len());
+    for &first in &s.child_joints[s.root] {
+        let top = s.ends[first].1;
+        let mut steps = vec![(first, top)];
+        steps.extend(cable_below(
+            robot,
+            ix,
+            &s,
+            top,
+            "each cable of an assembly is one chain of links from the payload to its \
+             quadrotor, so a cable link has at most one joint below it",
+        )?);
+        branches.push(Branch { steps });
+    }
+    Ok(AssemblyTree {
+        root: s.root,
+        branches,
+    })
+}
+
+/// The chain of joints and links below link `from`, down to a leaf: a cable (of either
+/// kind of file) is a chain, so a link with several child joints is an error; `why` says
+/// so in the terms of that file.
+fn cable_below(
+    robot: &urdf_rs::Robot,
+    ix: &Index,
+    s: &Structure,
+    from: usize,
+    why: &str,
+) -> Result<Vec<Step>, ModelError> {
     let mut steps = Vec::new();
-    let mut at = root;
+    let mut at = from;
     loop {
-        match child_joints[at].as_slice() {
-            [] => break,
+        match s.child_joints[at].as_slice() {
+            [] => return Ok(steps),
             [j] => {
-                steps.push((*j, ends[*j].1));
-                at = ends[*j].1;
+                steps.push((*j, s.ends[*j].1));
+                at = s.ends[*j].1;
             }
-            many => {
-                return Err(branch_error(
-                    robot,
-                    ix,
-                    at,
-                    many,
-                    "a slung vehicle is one chain of cable links below the quadrotor, so each \
-                     link has at most one joint below it",
-                ))
-            }
+            many => return Err(branch_error(robot, ix, at, many, why)),
         }
     }
-    Ok(Chain { root, steps })
 }
 
 /// The error for link `at` with several child joints where one chain is expected.
-pub(crate) fn branch_error(
+fn branch_error(
     robot: &urdf_rs::Robot,
     ix: &Index,
     at: usize,
@@ -85,11 +158,7 @@ pub(crate) fn branch_error(
 
 /// Checks the joint tree of `robot` and finds its root; `root_role` names what the root
 /// must be ("quadrotor", "payload") in the message about a second root.
-pub(crate) fn structure(
-    robot: &urdf_rs::Robot,
-    ix: &Index,
-    root_role: &str,
-) -> Result<Structure, ModelError> {
+fn structure(robot: &urdf_rs::Robot, ix: &Index, root_role: &str) -> Result<Structure, ModelError> {
     let by_name: HashMap<&str, usize> = robot
         .links
         .iter()
