@@ -11,8 +11,8 @@
 use nalgebra::Vector3;
 use slung_geometry::frames::{convert_inertia, convert_vector};
 
-use super::assembly_ext::AssemblyExtension;
 use super::build::{axisymmetric_inertia, check_no_rotation, in_file, is_zero, link_frame_inertia};
+use super::extension::AssemblyExtension;
 use super::source::{joint_el, link_el, Index};
 use super::tree::AssemblyTree;
 use crate::vehicle_model::check_inertia;

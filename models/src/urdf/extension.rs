@@ -1,5 +1,6 @@
-//! The slung extension element, read with roxmltree from the same text (urdf-rs drops
-//! tags it does not know):
+//! The slung extension elements, read with roxmltree from the same text (urdf-rs drops
+//! tags it does not know). A vehicle file (thesis Ch. 2–3) may have one
+//! `<slung:vehicle>`:
 //!
 //! ```xml
 //! <slung:vehicle xmlns:slung="urn:slung:vehicle:1" link="quadrotor">
@@ -14,8 +15,33 @@
 //! ```
 //!
 //! Everything is optional: without the element the root link is the vehicle and the
-//! model has no rotor data. Unknown elements and attributes in the slung namespace are
-//! errors (a typo must not silently drop a thrust limit). models/README.md documents it.
+//! model has no rotor data.
+//!
+//! An assembly file (thesis Ch. 4) must have one `<slung:assembly>`, with one
+//! `<slung:vehicle>` per quadrotor inside it carrying its rotors in the same format:
+//!
+//! ```xml
+//! <slung:assembly xmlns:slung="urn:slung:vehicle:1" payload="payload">
+//!   <slung:vehicle link="quadrotor1">
+//!     <slung:rotors arm_length="0.169" torque_coefficient="0.1056" thrust_max="3.2">
+//!       <slung:rotor index="1" axis="+x" spin="cw"/>
+//!       …
+//!     </slung:rotors>
+//!   </slung:vehicle>
+//!   <slung:vehicle link="quadrotor2"/>
+//! </slung:assembly>
+//! ```
+//!
+//! Its presence is what makes a file an assembly ([`super::urdf_kind`]): a payload with
+//! one cable and a vehicle is, as a tree, the same shape as a vehicle with a cable, so the
+//! structure alone cannot tell which end is which. `payload` (optional) names the root
+//! link; each `<slung:vehicle link>` (optional) names a quadrotor, i.e. a leaf of the
+//! tree.
+//!
+//! The two forms share one vocabulary, read once here: the namespace and its version
+//! ([`slung_elements`]), the rotors ([`rotors`]) and the attribute rules. Unknown
+//! elements and attributes in the slung namespace are errors (a typo must not silently
+//! drop a thrust limit). models/README.md documents both forms.
 
 use roxmltree::{Document, Node};
 
@@ -37,7 +63,9 @@ pub const THESIS_ROTOR_LAYOUT: [(u32, &str, &str); 4] = [
     (4, "+y", "ccw"),
 ];
 
-/// What the extension element says.
+// The vehicle form.
+
+/// What `<slung:vehicle>` says.
 #[derive(Debug, Default)]
 pub(crate) struct Extension {
     /// The vehicle link and the line that names it.
@@ -50,50 +78,38 @@ pub(crate) struct Extension {
     pub present: bool,
 }
 
-const EL: &str = "<slung:vehicle>";
+const VEHICLE_EL: &str = "<slung:vehicle>";
 
 /// Reads the extension element under `<robot>`, if any.
 pub(crate) fn read(doc: &Document<'_>, ix: &Index) -> Result<Extension, ModelError> {
     let robot = doc.root_element();
     let mut found: Option<Node<'_, '_>> = None;
-    for node in robot.children().filter(|n| n.is_element()) {
-        let Some(ns) = node.tag_name().namespace() else {
-            continue;
-        };
+    for node in slung_elements(robot, ix) {
+        let node = node?;
         let line = Some(ix.line(node));
-        if ns != EXTENSION_NAMESPACE {
-            if ns.starts_with("urn:slung:") {
+        match node.tag_name().name() {
+            "vehicle" => {}
+            "assembly" => {
                 return Err(ix.err(
                     line,
-                    format!("<{}>", node.tag_name().name()),
-                    format!(
-                        "unsupported slung extension namespace \"{ns}\"; this version reads \
-                         \"{EXTENSION_NAMESPACE}\""
-                    ),
-                ));
+                    "<slung:assembly>",
+                    "this file is a payload assembly (thesis Ch. 4: several quadrotors carrying \
+                     one payload), not a single vehicle: load it with load_assembly_urdf \
+                     (urdf_kind tells the two apart)",
+                ))
             }
-            continue; // someone else's extension
-        }
-        if node.tag_name().name() == "assembly" {
-            return Err(ix.err(
-                line,
-                "<slung:assembly>",
-                "this file is a payload assembly (thesis Ch. 4: several quadrotors carrying \
-                 one payload), not a single vehicle: load it with load_assembly_urdf \
-                 (urdf_kind tells the two apart)",
-            ));
-        }
-        if node.tag_name().name() != "vehicle" {
-            return Err(ix.err(
-                line,
-                format!("<slung:{}>", node.tag_name().name()),
-                "unknown slung element under <robot> (the extension is one <slung:vehicle>)",
-            ));
+            other => {
+                return Err(ix.err(
+                    line,
+                    format!("<slung:{other}>"),
+                    "unknown slung element under <robot> (the extension is one <slung:vehicle>)",
+                ))
+            }
         }
         if let Some(first) = found {
             return Err(ix.err(
                 line,
-                EL,
+                VEHICLE_EL,
                 format!(
                     "a second <slung:vehicle> (the first is on line {})",
                     ix.line(first)
@@ -109,7 +125,7 @@ pub(crate) fn read(doc: &Document<'_>, ix: &Index) -> Result<Extension, ModelErr
         present: true,
         ..Extension::default()
     };
-    known_attributes(ix, node, EL, &["link"])?;
+    known_attributes(ix, node, VEHICLE_EL, &["link"])?;
     if let Some(l) = node.attribute("link") {
         ext.vehicle = Some((l.to_string(), ix.line(node)));
     }
@@ -119,7 +135,7 @@ pub(crate) fn read(doc: &Document<'_>, ix: &Index) -> Result<Extension, ModelErr
         if tag.namespace() != Some(EXTENSION_NAMESPACE) {
             return Err(ix.err(
                 Some(line),
-                EL,
+                VEHICLE_EL,
                 format!(
                     "unexpected child <{}> (known: <slung:rotors>, <slung:cable_end>)",
                     tag.name()
@@ -173,7 +189,210 @@ pub(crate) fn read(doc: &Document<'_>, ix: &Index) -> Result<Extension, ModelErr
     Ok(ext)
 }
 
-pub(crate) fn rotors(ix: &Index, node: Node<'_, '_>) -> Result<Rotors, ModelError> {
+// The assembly form.
+
+const ASSEMBLY_EL: &str = "<slung:assembly>";
+
+/// One `<slung:vehicle>` inside `<slung:assembly>`.
+#[derive(Debug)]
+pub(crate) struct VehicleEntry {
+    /// The quadrotor link it names.
+    pub link: String,
+    /// Its rotors, if given.
+    pub rotors: Option<Rotors>,
+    /// The line of the element.
+    pub line: u32,
+}
+
+/// What `<slung:assembly>` says.
+#[derive(Debug)]
+pub(crate) struct AssemblyExtension {
+    /// The payload link and the line naming it.
+    pub payload: Option<(String, u32)>,
+    /// The vehicles it describes.
+    pub vehicles: Vec<VehicleEntry>,
+    /// The line of `<slung:assembly>`.
+    pub line: u32,
+}
+
+/// The `<slung:assembly>` element under `<robot>`, if there is one (and only one).
+fn find_assembly<'a, 'i>(
+    doc: &'a Document<'i>,
+    ix: &Index,
+) -> Result<Option<Node<'a, 'i>>, ModelError> {
+    let mut found: Option<Node<'a, 'i>> = None;
+    for node in doc.root_element().children().filter(|n| n.is_element()) {
+        if !is_slung(node, "assembly") {
+            continue;
+        }
+        if let Some(first) = found {
+            return Err(ix.err(
+                Some(ix.line(node)),
+                ASSEMBLY_EL,
+                format!(
+                    "a second <slung:assembly> (the first is on line {})",
+                    ix.line(first)
+                ),
+            ));
+        }
+        found = Some(node);
+    }
+    Ok(found)
+}
+
+/// Reads the assembly extension; an assembly file must have it.
+pub(crate) fn read_assembly(
+    doc: &Document<'_>,
+    ix: &Index,
+) -> Result<AssemblyExtension, ModelError> {
+    let robot = doc.root_element();
+    // Every other slung element under <robot> is a mistake in an assembly file.
+    for node in slung_elements(robot, ix) {
+        let node = node?;
+        let line = Some(ix.line(node));
+        match node.tag_name().name() {
+            "assembly" => {}
+            "vehicle" => {
+                return Err(ix.err(
+                    line,
+                    "<slung:vehicle>",
+                    "in an assembly file each <slung:vehicle link=…> goes inside \
+                     <slung:assembly>, one per quadrotor",
+                ))
+            }
+            other => {
+                return Err(ix.err(
+                    line,
+                    format!("<slung:{other}>"),
+                    "unknown slung element under <robot> (an assembly file has one \
+                     <slung:assembly>)",
+                ))
+            }
+        }
+    }
+    let node = find_assembly(doc, ix)?.ok_or_else(|| {
+        ix.err(
+            Some(ix.line(robot)),
+            "<robot>",
+            format!(
+                "has no <slung:assembly xmlns:slung=\"{EXTENSION_NAMESPACE}\"> element: an \
+                 assembly file must say that it is one (a file without it is a single vehicle)"
+            ),
+        )
+    })?;
+    known_attributes(ix, node, ASSEMBLY_EL, &["payload"])?;
+    let mut ext = AssemblyExtension {
+        payload: node
+            .attribute("payload")
+            .map(|p| (p.to_string(), ix.line(node))),
+        vehicles: Vec::new(),
+        line: ix.line(node),
+    };
+    for child in node.children().filter(|n| n.is_element()) {
+        let line = ix.line(child);
+        let tag = child.tag_name();
+        if !is_slung(child, "vehicle") {
+            return Err(ix.err(
+                Some(line),
+                ASSEMBLY_EL,
+                format!(
+                    "unexpected child <{}> (only <slung:vehicle link=…> elements)",
+                    tag.name()
+                ),
+            ));
+        }
+        let el = "<slung:vehicle>";
+        known_attributes(ix, child, el, &["link"])?;
+        let link = child
+            .attribute("link")
+            .filter(|l| !l.trim().is_empty())
+            .ok_or_else(|| ix.err(Some(line), el, "has no link attribute"))?
+            .to_string();
+        if let Some(first) = ext.vehicles.iter().find(|v| v.link == link) {
+            return Err(ix.err(
+                Some(line),
+                format!("<slung:vehicle link=\"{link}\">"),
+                format!(
+                    "a second entry for this link (the first is on line {})",
+                    first.line
+                ),
+            ));
+        }
+        let mut entry = VehicleEntry {
+            link,
+            rotors: None,
+            line,
+        };
+        for g in child.children().filter(|n| n.is_element()) {
+            let gl = Some(ix.line(g));
+            let gt = g.tag_name();
+            match (gt.namespace() == Some(EXTENSION_NAMESPACE), gt.name()) {
+                (true, "rotors") if entry.rotors.is_none() => entry.rotors = Some(rotors(ix, g)?),
+                (true, "rotors") => {
+                    return Err(ix.err(gl, "<slung:rotors>", "a second <slung:rotors>"))
+                }
+                (true, "cable_end") => {
+                    return Err(ix.err(
+                        gl,
+                        "<slung:cable_end>",
+                        "not used in an assembly: every link's length is given by the joint \
+                         toward its vehicle",
+                    ))
+                }
+                (_, other) => {
+                    return Err(ix.err(
+                        gl,
+                        el,
+                        format!("unexpected child <{other}> (known: <slung:rotors>)"),
+                    ))
+                }
+            }
+        }
+        ext.vehicles.push(entry);
+    }
+    Ok(ext)
+}
+
+/// The elements of the slung namespace directly under `<robot>`, in document order, each
+/// yielded as the walk reaches it (so the first problem in the file is the one reported).
+/// An element of another version of the namespace is an error where it stands: this
+/// reader must not half-read a file written for another format. Elements of other
+/// namespaces are someone else's extension and are passed over.
+fn slung_elements<'a, 'i: 'a>(
+    robot: Node<'a, 'i>,
+    ix: &'a Index,
+) -> impl Iterator<Item = Result<Node<'a, 'i>, ModelError>> + 'a {
+    robot
+        .children()
+        .filter(|n| n.is_element())
+        .filter_map(move |node| {
+            let ns = node.tag_name().namespace()?;
+            if ns == EXTENSION_NAMESPACE {
+                return Some(Ok(node));
+            }
+            ns.starts_with("urn:slung:").then(|| {
+                Err(ix.err(
+                    Some(ix.line(node)),
+                    format!("<{}>", node.tag_name().name()),
+                    format!(
+                        "unsupported slung extension namespace \"{ns}\"; this version reads \
+                         \"{EXTENSION_NAMESPACE}\""
+                    ),
+                ))
+            })
+        })
+}
+
+/// Whether `node` is the slung element `<slung:{name}>`.
+pub(crate) fn is_slung(node: Node<'_, '_>, name: &str) -> bool {
+    node.is_element()
+        && node.tag_name().namespace() == Some(EXTENSION_NAMESPACE)
+        && node.tag_name().name() == name
+}
+
+/// `<slung:rotors>`, the same in both forms: the rotor constants and the four rotors, which
+/// must be the thesis layout ([`THESIS_ROTOR_LAYOUT`]).
+fn rotors(ix: &Index, node: Node<'_, '_>) -> Result<Rotors, ModelError> {
     let el = "<slung:rotors>";
     let line = Some(ix.line(node));
     known_attributes(
@@ -216,7 +435,7 @@ pub(crate) fn rotors(ix: &Index, node: Node<'_, '_>) -> Result<Rotors, ModelErro
     let mut seen = [false; 4];
     for r in node.children().filter(|n| n.is_element()) {
         let rl = Some(ix.line(r));
-        if r.tag_name().namespace() != Some(EXTENSION_NAMESPACE) || r.tag_name().name() != "rotor" {
+        if !is_slung(r, "rotor") {
             return Err(ix.err(
                 rl,
                 el,
@@ -280,12 +499,7 @@ pub(crate) fn rotors(ix: &Index, node: Node<'_, '_>) -> Result<Rotors, ModelErro
     })
 }
 
-pub(crate) fn attr_number(
-    ix: &Index,
-    node: Node<'_, '_>,
-    attr: &str,
-    el: &str,
-) -> Result<f64, ModelError> {
+fn attr_number(ix: &Index, node: Node<'_, '_>, attr: &str, el: &str) -> Result<f64, ModelError> {
     let line = Some(ix.line(node));
     let v = node
         .attribute(attr)
@@ -293,7 +507,7 @@ pub(crate) fn attr_number(
     parse_finite(v).map_err(|p| ix.err(line, el, format!("{attr}: {p}")))
 }
 
-pub(crate) fn known_attributes(
+fn known_attributes(
     ix: &Index,
     node: Node<'_, '_>,
     el: &str,

@@ -28,7 +28,6 @@
 //! knows it, the link or joint, and what is wrong; nothing here panics on bad input.
 
 mod assembly_build;
-mod assembly_ext;
 mod build;
 mod extension;
 mod source;
@@ -85,11 +84,10 @@ pub fn urdf_kind(path: &Path) -> Result<UrdfKind, ModelError> {
 /// [`urdf_kind`] of URDF text; `file` names it in errors.
 pub fn urdf_kind_of(text: &str, file: &str) -> Result<UrdfKind, ModelError> {
     let doc = source::parse_document(text, file)?;
-    let assembly = doc.root_element().children().any(|n| {
-        n.is_element()
-            && n.tag_name().namespace() == Some(EXTENSION_NAMESPACE)
-            && n.tag_name().name() == "assembly"
-    });
+    let assembly = doc
+        .root_element()
+        .children()
+        .any(|n| extension::is_slung(n, "assembly"));
     Ok(if assembly {
         UrdfKind::Assembly
     } else {
@@ -118,7 +116,7 @@ pub fn parse_assembly_urdf(text: &str, file: &str) -> Result<UrdfAssembly, Model
 fn parse_assembly(text: &str, file: &str, fallback_name: &str) -> Result<UrdfAssembly, ModelError> {
     let doc = source::parse_document(text, file)?;
     let ix = source::index(&doc, file)?;
-    let ext = assembly_ext::read(&doc, &ix)?;
+    let ext = extension::read_assembly(&doc, &ix)?;
     let robot = urdf_rs::read_from_string(text)
         .map_err(|e| ix.err(None, "", format!("not a valid URDF (urdf-rs): {e}")))?;
     let tree = tree::assembly_tree(&robot, &ix)?;
