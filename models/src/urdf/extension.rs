@@ -84,28 +84,9 @@ const VEHICLE_EL: &str = "<slung:vehicle>";
 pub(crate) fn read(doc: &Document<'_>, ix: &Index) -> Result<Extension, ModelError> {
     let robot = doc.root_element();
     let mut found: Option<Node<'_, '_>> = None;
-    for node in slung_elements(robot, ix) {
+    for node in own_elements(robot, ix, &VEHICLE_FILE) {
         let node = node?;
         let line = Some(ix.line(node));
-        match node.tag_name().name() {
-            "vehicle" => {}
-            "assembly" => {
-                return Err(ix.err(
-                    line,
-                    "<slung:assembly>",
-                    "this file is a payload assembly (thesis Ch. 4: several quadrotors carrying \
-                     one payload), not a single vehicle: load it with load_assembly_urdf \
-                     (urdf_kind tells the two apart)",
-                ))
-            }
-            other => {
-                return Err(ix.err(
-                    line,
-                    format!("<slung:{other}>"),
-                    "unknown slung element under <robot> (the extension is one <slung:vehicle>)",
-                ))
-            }
-        }
         if let Some(first) = found {
             return Err(ix.err(
                 line,
@@ -215,62 +196,24 @@ pub(crate) struct AssemblyExtension {
     pub line: u32,
 }
 
-/// The `<slung:assembly>` element under `<robot>`, if there is one (and only one).
-fn find_assembly<'a, 'i>(
-    doc: &'a Document<'i>,
-    ix: &Index,
-) -> Result<Option<Node<'a, 'i>>, ModelError> {
-    let mut found: Option<Node<'a, 'i>> = None;
-    for node in doc.root_element().children().filter(|n| n.is_element()) {
-        if !is_slung(node, "assembly") {
-            continue;
-        }
-        if let Some(first) = found {
-            return Err(ix.err(
-                Some(ix.line(node)),
-                ASSEMBLY_EL,
-                format!(
-                    "a second <slung:assembly> (the first is on line {})",
-                    ix.line(first)
-                ),
-            ));
-        }
-        found = Some(node);
-    }
-    Ok(found)
-}
-
 /// Reads the assembly extension; an assembly file must have it.
 pub(crate) fn read_assembly(
     doc: &Document<'_>,
     ix: &Index,
 ) -> Result<AssemblyExtension, ModelError> {
     let robot = doc.root_element();
-    // Every other slung element under <robot> is a mistake in an assembly file.
-    for node in slung_elements(robot, ix) {
-        let node = node?;
-        let line = Some(ix.line(node));
-        match node.tag_name().name() {
-            "assembly" => {}
-            "vehicle" => {
-                return Err(ix.err(
-                    line,
-                    "<slung:vehicle>",
-                    "in an assembly file each <slung:vehicle link=…> goes inside \
-                     <slung:assembly>, one per quadrotor",
-                ))
-            }
-            other => {
-                return Err(ix.err(
-                    line,
-                    format!("<slung:{other}>"),
-                    "unknown slung element under <robot> (an assembly file has one \
-                     <slung:assembly>)",
-                ))
-            }
-        }
+    let nodes = own_elements(robot, ix, &ASSEMBLY_FILE).collect::<Result<Vec<_>, _>>()?;
+    if let [first, second, ..] = nodes[..] {
+        return Err(ix.err(
+            Some(ix.line(second)),
+            ASSEMBLY_EL,
+            format!(
+                "a second <slung:assembly> (the first is on line {})",
+                ix.line(first)
+            ),
+        ));
     }
-    let node = find_assembly(doc, ix)?.ok_or_else(|| {
+    let node = nodes.first().copied().ok_or_else(|| {
         ix.err(
             Some(ix.line(robot)),
             "<robot>",
@@ -353,32 +296,71 @@ pub(crate) fn read_assembly(
     Ok(ext)
 }
 
-/// The elements of the slung namespace directly under `<robot>`, in document order, each
-/// yielded as the walk reaches it (so the first problem in the file is the one reported).
-/// An element of another version of the namespace is an error where it stands: this
-/// reader must not half-read a file written for another format. Elements of other
-/// namespaces are someone else's extension and are passed over.
-fn slung_elements<'a, 'i: 'a>(
+/// What a file of one kind may have in the slung namespace directly under `<robot>`: its
+/// own element, and what to say about the other kind's element (the likely mistake: the
+/// wrong loader, or a `<slung:vehicle>` outside its assembly) and about any other.
+struct TopLevel {
+    own: &'static str,
+    other_kind: &'static str,
+    other_kind_problem: &'static str,
+    unknown_problem: &'static str,
+}
+
+const VEHICLE_FILE: TopLevel = TopLevel {
+    own: "vehicle",
+    other_kind: "assembly",
+    other_kind_problem: "this file is a payload assembly (thesis Ch. 4: several quadrotors \
+                         carrying one payload), not a single vehicle: load it with \
+                         load_assembly_urdf (urdf_kind tells the two apart)",
+    unknown_problem: "unknown slung element under <robot> (the extension is one \
+                      <slung:vehicle>)",
+};
+
+const ASSEMBLY_FILE: TopLevel = TopLevel {
+    own: "assembly",
+    other_kind: "vehicle",
+    other_kind_problem: "in an assembly file each <slung:vehicle link=…> goes inside \
+                         <slung:assembly>, one per quadrotor",
+    unknown_problem: "unknown slung element under <robot> (an assembly file has one \
+                      <slung:assembly>)",
+};
+
+/// The file's own slung elements directly under `<robot>` (`kind.own`), in document
+/// order. Every other element is checked as the walk reaches it, so the first problem in
+/// the file is the one reported: one of the slung namespace that is not `kind.own` is an
+/// error, and so is one of another version of the namespace (this reader must not
+/// half-read a file written for another format); elements of other namespaces are
+/// someone else's extension and are passed over.
+fn own_elements<'a, 'i: 'a>(
     robot: Node<'a, 'i>,
     ix: &'a Index,
+    kind: &'a TopLevel,
 ) -> impl Iterator<Item = Result<Node<'a, 'i>, ModelError>> + 'a {
     robot
         .children()
         .filter(|n| n.is_element())
         .filter_map(move |node| {
             let ns = node.tag_name().namespace()?;
-            if ns == EXTENSION_NAMESPACE {
-                return Some(Ok(node));
+            let line = Some(ix.line(node));
+            let name = node.tag_name().name();
+            if ns != EXTENSION_NAMESPACE {
+                return ns.starts_with("urn:slung:").then(|| {
+                    Err(ix.err(
+                        line,
+                        format!("<{name}>"),
+                        format!(
+                            "unsupported slung extension namespace \"{ns}\"; this version \
+                             reads \"{EXTENSION_NAMESPACE}\""
+                        ),
+                    ))
+                });
             }
-            ns.starts_with("urn:slung:").then(|| {
-                Err(ix.err(
-                    Some(ix.line(node)),
-                    format!("<{}>", node.tag_name().name()),
-                    format!(
-                        "unsupported slung extension namespace \"{ns}\"; this version reads \
-                         \"{EXTENSION_NAMESPACE}\""
-                    ),
-                ))
+            Some(if name == kind.own {
+                Ok(node)
+            } else if name == kind.other_kind {
+                Err(ix.err(line, format!("<slung:{name}>"), kind.other_kind_problem))
+            } else {
+                Err(ix.err(line, format!("<slung:{name}>"), kind.unknown_problem))
             })
         })
 }
