@@ -1,5 +1,8 @@
-//! From the parsed URDF, the assembly extension and the tree to a [`PayloadAssembly`] in
-//! the thesis frame (conventions: models/README.md, "Assemblies (thesis Ch. 4)").
+//! A payload assembly (thesis Ch. 4): from the parsed URDF, the assembly extension and
+//! the tree to a [`PayloadAssembly`] in the thesis frame (conventions: models/README.md,
+//! "Assemblies (thesis Ch. 4)"). How each link and joint is read as a body is shared with
+//! the vehicle loader (`bodies`); what is the assembly's own is here: the payload at the
+//! root, where each cable is attached to it, and the quadrotor at the end of each cable.
 //!
 //! Frames, URDF (z up): the payload link's frame is the payload body frame turned by T;
 //! each cable link's frame origin is its joint on the payload side, parallel to the
@@ -9,17 +12,26 @@
 //! origin.
 
 use nalgebra::Vector3;
-use slung_geometry::frames::{convert_inertia, convert_vector};
+use slung_geometry::frames::convert_vector;
 
-use super::build::{axisymmetric_inertia, check_no_rotation, in_file, is_zero, link_frame_inertia};
+use super::bodies::{
+    cable_link, check_named_root, check_no_rotation, in_file, link_frame_inertia, model_name,
+    rigid_body_inertia, CableFrame, NamedRoot,
+};
 use super::extension::AssemblyExtension;
 use super::source::{joint_el, link_el, Index};
 use super::tree::AssemblyTree;
-use crate::vehicle_model::check_inertia;
 use crate::{CableLink, Carrier, ModelError, Payload, PayloadAssembly, Quadrotor};
 
 /// A quadrotor's centre of mass must be at its joint to within this, m.
 const COM_AT_JOINT_TOL: f64 = 1e-12;
+
+/// `<slung:assembly payload>` names the payload, the root of the joint tree.
+const PAYLOAD_AT_ROOT: NamedRoot = NamedRoot {
+    element: "<slung:assembly>",
+    attr: "payload",
+    why: "the payload must be the root, with the cables hanging from it",
+};
 
 pub(crate) fn payload_assembly(
     robot: &urdf_rs::Robot,
@@ -29,19 +41,8 @@ pub(crate) fn payload_assembly(
     fallback_name: &str,
 ) -> Result<PayloadAssembly, ModelError> {
     let root = &robot.links[tree.root];
-    if let Some((name, line)) = &ext.payload {
-        if name != &root.name {
-            let problem = if robot.links.iter().any(|l| &l.name == name) {
-                format!(
-                    "payload=\"{name}\" is not the root of the joint tree (the root is \"{}\"): \
-                     the payload must be the root, with the cables hanging from it",
-                    root.name
-                )
-            } else {
-                format!("payload=\"{name}\" does not exist")
-            };
-            return Err(ix.err(Some(*line), "<slung:assembly>", problem));
-        }
+    if let Some(named) = &ext.payload {
+        check_named_root(robot, ix, &root.name, named, &PAYLOAD_AT_ROOT)?;
     }
     let leaves: Vec<&str> = tree
         .branches
@@ -86,7 +87,7 @@ pub(crate) fn payload_assembly(
         let mut cable = Vec::with_capacity(cable_steps.len());
         for (k, &(_, l)) in cable_steps.iter().enumerate() {
             let next = &robot.joints[branch.steps[k + 1].0];
-            cable.push(cable_link(&robot.links[l], next, ix)?);
+            cable.push(rising_link(&robot.links[l], next, ix)?);
         }
         cable.reverse(); // thesis order: vehicle → payload
 
@@ -127,11 +128,7 @@ pub(crate) fn payload_assembly(
     }
 
     let model = PayloadAssembly {
-        name: if robot.name.trim().is_empty() {
-            fallback_name.to_string()
-        } else {
-            robot.name.clone()
-        },
+        name: model_name(robot, fallback_name),
         payload,
         carriers,
     };
@@ -149,19 +146,8 @@ fn quoted(names: &[&str]) -> String {
 
 /// The root link as the payload: mass, inertia about its centre of mass (thesis frame).
 fn payload(root: &urdf_rs::Link, ix: &Index) -> Result<Payload, ModelError> {
-    let el = link_el(&root.name);
-    let inertia = convert_inertia(&link_frame_inertia(&root.inertial)).map(|v| v + 0.0);
-    check_inertia(&el, &inertia).map_err(|e| {
-        ix.err(
-            ix.links.get(&root.name).map(|l| l.inertia),
-            &el,
-            match e {
-                ModelError::BadInertia { problem, .. } => {
-                    format!("payload inertia {problem} (the payload is a rigid body)")
-                }
-                other => other.to_string(),
-            },
-        )
+    let inertia = rigid_body_inertia(root, ix, |p| {
+        format!("payload inertia {p} (the payload is a rigid body)")
     })?;
     Ok(Payload {
         name: root.name.clone(),
@@ -170,67 +156,22 @@ fn payload(root: &urdf_rs::Link, ix: &Index) -> Result<Payload, ModelError> {
     })
 }
 
-/// A cable link whose frame origin is its payload-side joint, `next` the joint toward
-/// the vehicle.
-fn cable_link(
+/// Cable link `link` of an assembly (thesis Ch. 4), rising from its payload-side joint
+/// (its frame origin); `next` is the joint toward the vehicle.
+fn rising_link(
     link: &urdf_rs::Link,
     next: &urdf_rs::Joint,
     ix: &Index,
 ) -> Result<CableLink, ModelError> {
-    let el = link_el(&link.name);
-    let origin_line = ix.links.get(&link.name).map(|l| l.inertial_origin);
-    let jl = ix.joints.get(&next.name).map(|l| l.origin);
-    let [x, y, z] = next.origin.xyz.0;
-    let s = x.abs().max(y.abs()).max(z.abs());
-    if !is_zero(x, s) || !is_zero(y, s) {
-        return Err(ix.err(
-            jl,
-            joint_el(&next.name),
-            format!(
-                "origin ({x}, {y}, {z}) is off the axis of link \"{}\": toward the vehicle, the \
-                 next joint sits at (0, 0, +l) in the frame of the cable link below it",
-                link.name
-            ),
-        ));
-    }
-    if z <= 0.0 {
-        let problem = if z == 0.0 {
-            format!(
-                "link length of zero: this joint sits at the payload-side joint of link \"{}\" \
-                 (origin z = 0); put it at (0, 0, +l) with l > 0",
-                link.name
-            )
-        } else {
-            format!(
-                "origin z = {z} is below the payload-side joint of link \"{}\": in an assembly \
-                 the cable goes up from the payload to the vehicle, so the next joint sits at \
-                 (0, 0, +l) with l > 0",
-                link.name
-            )
-        };
-        return Err(ix.err(jl, joint_el(&next.name), problem));
-    }
-    let length = z;
+    let length = CableFrame::Rising.length(link, next, ix)?;
 
     // The point mass on the link axis, s ≥ 0 above the payload-side joint (s = 0 for the
     // thesis link, eq. `xij`).
-    let [ox, oy, oz] = link.inertial.origin.xyz.0;
-    let scale = ox.abs().max(oy.abs()).max(oz.abs());
-    if !is_zero(ox, scale) || !is_zero(oy, scale) {
-        return Err(ix.err(
-            origin_line,
-            &el,
-            format!(
-                "centre of mass (inertial origin) at ({ox}, {oy}, {oz}) is off the link axis: an \
-                 assembly's cable link runs along +z from its payload-side joint, so its mass \
-                 sits at (0, 0, s)"
-            ),
-        ));
-    }
+    let oz = CableFrame::Rising.mass_z(link, ix)?;
     if oz < 0.0 || oz > length * (1.0 + 1e-12) {
         return Err(ix.err(
-            origin_line,
-            &el,
+            ix.links.get(&link.name).map(|l| l.inertial_origin),
+            link_el(&link.name),
             format!(
                 "centre of mass (inertial origin) at z = {oz} is outside the link, which runs \
                  from its payload-side joint (z = 0, where a thesis link's point mass sits) to \
@@ -238,16 +179,8 @@ fn cable_link(
             ),
         ));
     }
-    let (perp, axial) = axisymmetric_inertia(link, ix)?;
-    Ok(CableLink {
-        name: link.name.clone(),
-        mass: link.inertial.mass.value,
-        length,
-        inertia: perp,
-        axial_inertia: axial,
-        // The model measures it from the vehicle end of the link.
-        center_of_mass: (length - oz).max(0.0),
-    })
+    // The model measures it from the vehicle end of the link.
+    cable_link(link, ix, length, (length - oz).max(0.0))
 }
 
 /// The leaf of a cable as the quadrotor, joined at its centre of mass (thesis eq. `xi`).
@@ -271,17 +204,7 @@ fn quadrotor(
             ),
         ));
     }
-    let inertia = convert_inertia(&j_up).map(|v| v + 0.0);
-    check_inertia(&el, &inertia).map_err(|e| {
-        ix.err(
-            lines.map(|l| l.inertia),
-            &el,
-            match e {
-                ModelError::BadInertia { problem, .. } => format!("quadrotor inertia {problem}"),
-                other => other.to_string(),
-            },
-        )
-    })?;
+    let inertia = rigid_body_inertia(link, ix, |p| format!("quadrotor inertia {p}"))?;
     let com = Vector3::from(link.inertial.origin.xyz.0);
     if com.amax() > COM_AT_JOINT_TOL {
         return Err(ix.err(

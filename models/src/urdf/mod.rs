@@ -28,6 +28,7 @@
 //! knows it, the link or joint, and what is wrong; nothing here panics on bad input.
 
 mod assembly_build;
+mod bodies;
 mod build;
 mod extension;
 mod source;
