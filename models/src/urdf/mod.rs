@@ -103,9 +103,7 @@ pub fn load_assembly_urdf(path: &Path) -> Result<PayloadAssembly, ModelError> {
 
 /// Loads an assembly from a URDF file, with its joint names.
 pub fn read_assembly_urdf(path: &Path) -> Result<UrdfAssembly, ModelError> {
-    let file = path.display().to_string();
-    let text = read_text(path, &file)?;
-    parse_assembly(&text, &file, &stem(path, "assembly"))
+    read_file(path, "assembly", parse_assembly)
 }
 
 /// Parses assembly URDF text; `file` names it in errors (and is the model name when
@@ -115,11 +113,7 @@ pub fn parse_assembly_urdf(text: &str, file: &str) -> Result<UrdfAssembly, Model
 }
 
 fn parse_assembly(text: &str, file: &str, fallback_name: &str) -> Result<UrdfAssembly, ModelError> {
-    let doc = source::parse_document(text, file)?;
-    let ix = source::index(&doc, file)?;
-    let ext = extension::read_assembly(&doc, &ix)?;
-    let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| ix.err(None, "", format!("not a valid URDF (urdf-rs): {e}")))?;
+    let (robot, ix, ext) = read_document(text, file, extension::read_assembly)?;
     let tree = tree::assembly_tree(&robot, &ix)?;
     let model = assembly_build::payload_assembly(&robot, &ix, &ext, &tree, fallback_name)?;
     let name = |j: usize| robot.joints[j].name.clone();
@@ -144,19 +138,6 @@ fn parse_assembly(text: &str, file: &str, fallback_name: &str) -> Result<UrdfAss
     })
 }
 
-fn read_text(path: &Path, file: &str) -> Result<String, ModelError> {
-    std::fs::read_to_string(path).map_err(|e| ModelError::Unreadable {
-        file: file.to_string(),
-        message: e.to_string(),
-    })
-}
-
-fn stem(path: &Path, default: &str) -> String {
-    path.file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| default.into())
-}
-
 /// Loads a vehicle from a URDF file.
 pub fn load_urdf(path: &Path) -> Result<VehicleModel, ModelError> {
     read_urdf(path).map(|v| v.model)
@@ -164,9 +145,7 @@ pub fn load_urdf(path: &Path) -> Result<VehicleModel, ModelError> {
 
 /// Loads a vehicle from a URDF file, with its joint names.
 pub fn read_urdf(path: &Path) -> Result<UrdfVehicle, ModelError> {
-    let file = path.display().to_string();
-    let text = read_text(path, &file)?;
-    parse(&text, &file, &stem(path, "vehicle"))
+    read_file(path, "vehicle", parse)
 }
 
 /// Parses URDF text; `file` names it in errors (and is the model name when `<robot>` has
@@ -176,11 +155,7 @@ pub fn parse_urdf(text: &str, file: &str) -> Result<UrdfVehicle, ModelError> {
 }
 
 fn parse(text: &str, file: &str, fallback_name: &str) -> Result<UrdfVehicle, ModelError> {
-    let doc = source::parse_document(text, file)?;
-    let ix = source::index(&doc, file)?;
-    let ext = extension::read(&doc, &ix)?;
-    let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| ix.err(None, "", format!("not a valid URDF (urdf-rs): {e}")))?;
+    let (robot, ix, ext) = read_document(text, file, extension::read)?;
     let chain = tree::chain(&robot, &ix)?;
     let model = build::vehicle_model(&robot, &ix, &ext, &chain, fallback_name)?;
     Ok(UrdfVehicle {
@@ -192,4 +167,43 @@ fn parse(text: &str, file: &str, fallback_name: &str) -> Result<UrdfVehicle, Mod
             .collect(),
         has_extension: ext.present,
     })
+}
+
+/// Reads the file at `path` with `parse(text, file, fallback name)`; the model name
+/// when `<robot>` has none is the file stem (`default_stem` if the path has none).
+fn read_file<T>(
+    path: &Path,
+    default_stem: &str,
+    parse: fn(&str, &str, &str) -> Result<T, ModelError>,
+) -> Result<T, ModelError> {
+    let file = path.display().to_string();
+    let text = read_text(path, &file)?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| default_stem.into());
+    parse(&text, &file, &stem)
+}
+
+fn read_text(path: &Path, file: &str) -> Result<String, ModelError> {
+    std::fs::read_to_string(path).map_err(|e| ModelError::Unreadable {
+        file: file.to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// The passes both kinds of file go through before their own tree and model, in this
+/// order: the XML with the strict checks and lines ([`source`]), the file's extension
+/// (`extension`, read with the index), then urdf-rs for the rest.
+fn read_document<E>(
+    text: &str,
+    file: &str,
+    extension: fn(&roxmltree::Document<'_>, &source::Index) -> Result<E, ModelError>,
+) -> Result<(urdf_rs::Robot, source::Index, E), ModelError> {
+    let doc = source::parse_document(text, file)?;
+    let ix = source::index(&doc, file)?;
+    let ext = extension(&doc, &ix)?;
+    let robot = urdf_rs::read_from_string(text)
+        .map_err(|e| ix.err(None, "", format!("not a valid URDF (urdf-rs): {e}")))?;
+    Ok((robot, ix, ext))
 }
