@@ -26,18 +26,24 @@
 use std::collections::HashSet;
 use std::fmt::Write as _;
 
-// Assemblies (thesis Ch. 4) share the number and escaping helpers below.
+// Assemblies (thesis Ch. 4): their builder and writer.
 #[path = "generator_assembly.rs"]
 mod assembly;
 pub use assembly::{
     write_assembly_urdf, write_assembly_urdf_with_notes, AssemblySpec, CarrierSpec, PayloadShape,
     PayloadSpec,
 };
+// The URDF elements (bodies, joints, rotors) and number forms both writers use.
+#[path = "generator_elements.rs"]
+mod elements;
+use elements::{
+    attr, cable_link, comment_safe, num, prologue, rigid_link, rotors, rounded, spherical_joint,
+};
 
-use slung_geometry::frames::{convert_inertia, convert_vector};
+use slung_geometry::frames::convert_vector;
 
 use crate::thesis::ThesisVehicle;
-use crate::urdf::{EXTENSION_NAMESPACE, THESIS_ROTOR_LAYOUT};
+use crate::urdf::EXTENSION_NAMESPACE;
 use crate::{CableLink, ModelError, Quadrotor, VehicleModel};
 
 /// One cable link to generate.
@@ -69,6 +75,31 @@ impl LinkSpec {
             axial_inertia: 0.0,
             center_of_mass: None,
         }
+    }
+}
+
+impl LinkSpec {
+    /// The model's link: `name` unless this one has its own, its centre of mass at
+    /// `length` from the vehicle end unless given (the thesis point mass, at the end away
+    /// from the vehicle, in both chapters).
+    fn cable_link(&self, name: impl FnOnce() -> String) -> CableLink {
+        CableLink {
+            name: self.name.clone().unwrap_or_else(name),
+            mass: self.mass,
+            length: self.length,
+            inertia: self.inertia,
+            axial_inertia: self.axial_inertia,
+            center_of_mass: self.center_of_mass.unwrap_or(self.length),
+        }
+    }
+}
+
+/// The error for a link with an empty name, in `model` (no link of a written file may be
+/// nameless: URDF names the joint's ends by name).
+fn empty_link_name(model: &str) -> ModelError {
+    ModelError::Invalid {
+        element: model.to_string(),
+        problem: "a link name is empty".into(),
     }
 }
 
@@ -154,19 +185,14 @@ impl VehicleSpec {
             .links
             .iter()
             .enumerate()
-            .map(|(i, l)| CableLink {
-                name: l.name.clone().unwrap_or_else(|| {
+            .map(|(i, l)| {
+                l.cable_link(|| {
                     if i + 1 == n {
                         "payload".into()
                     } else {
                         format!("link{}", i + 1)
                     }
-                }),
-                mass: l.mass,
-                length: l.length,
-                inertia: l.inertia,
-                axial_inertia: l.axial_inertia,
-                center_of_mass: l.center_of_mass.unwrap_or(l.length),
+                })
             })
             .collect();
         if let Some(m) = self.payload_mass {
@@ -186,10 +212,7 @@ impl VehicleSpec {
             std::iter::once(&model.quadrotor.name).chain(model.cable.iter().map(|l| &l.name))
         {
             if name.trim().is_empty() {
-                return Err(ModelError::Invalid {
-                    element: self.name.clone(),
-                    problem: "a link name is empty".into(),
-                });
+                return Err(empty_link_name(&self.name));
             }
             if !names.insert(name.as_str()) {
                 return Err(ModelError::Invalid {
@@ -218,12 +241,7 @@ pub fn write_urdf(model: &VehicleModel) -> String {
 pub fn write_urdf_with_notes(model: &VehicleModel, notes: &[String]) -> String {
     let q = &model.quadrotor;
     let mut s = String::new();
-    s.push_str("<?xml version=\"1.0\"?>\n<!--\n");
-    let _ = writeln!(
-        s,
-        "  {}: written by slung_models::generator.",
-        comment_safe(&model.name)
-    );
+    prologue(&mut s, &model.name);
     for n in notes {
         let _ = writeln!(s, "  {}", comment_safe(n));
     }
@@ -257,22 +275,7 @@ pub fn write_urdf_with_notes(model: &VehicleModel, notes: &[String]) -> String {
         s.push_str(">\n");
     }
     if let Some(r) = &q.rotors {
-        let _ = writeln!(
-            s,
-            "    <slung:rotors arm_length=\"{}\" torque_coefficient=\"{}\" thrust_min=\"{}\" \
-             thrust_max=\"{}\">",
-            num(r.arm_length),
-            num(r.torque_coefficient),
-            num(r.thrust_min),
-            num(r.thrust_max)
-        );
-        for (i, axis, spin) in THESIS_ROTOR_LAYOUT {
-            let _ = writeln!(
-                s,
-                "      <slung:rotor index=\"{i}\" axis=\"{axis}\" spin=\"{spin}\"/>"
-            );
-        }
-        s.push_str("    </slung:rotors>\n");
+        rotors(&mut s, "    ", r);
     }
     if let Some(last) = cable_end {
         let _ = writeln!(
@@ -286,87 +289,26 @@ pub fn write_urdf_with_notes(model: &VehicleModel, notes: &[String]) -> String {
         s.push_str("  </slung:vehicle>\n\n");
     }
 
-    // The quadrotor: thesis body frame → URDF body frame.
-    let j = convert_inertia(&q.inertia);
-    let _ = writeln!(s, "  <link name=\"{}\">", attr(&q.name));
-    s.push_str("    <inertial>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n");
-    let _ = writeln!(s, "      <mass value=\"{}\"/>", num(q.mass));
-    let _ = writeln!(
-        s,
-        "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>",
-        num(j[(0, 0)]),
-        num(j[(0, 1)]),
-        num(j[(0, 2)]),
-        num(j[(1, 1)]),
-        num(j[(1, 2)]),
-        num(j[(2, 2)])
-    );
-    s.push_str("    </inertial>\n  </link>\n");
-
+    // The quadrotor at the root, then the cable hanging from it: each link's frame at its
+    // inboard joint, its mass at (0, 0, −c), the next joint at (0, 0, −l).
+    rigid_link(&mut s, &q.name, q.mass, &q.inertia);
     let mut parent = &q.name;
     let mut origin = convert_vector(&q.cable_attachment);
     for (i, l) in model.cable.iter().enumerate() {
-        let _ = writeln!(s, "\n  <joint name=\"joint{}\" type=\"spherical\">", i + 1);
-        let _ = writeln!(s, "    <parent link=\"{}\"/>", attr(parent));
-        let _ = writeln!(s, "    <child link=\"{}\"/>", attr(&l.name));
-        let _ = writeln!(
-            s,
-            "    <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
-            num(origin.x),
-            num(origin.y),
-            num(origin.z)
+        s.push('\n');
+        spherical_joint(&mut s, &format!("joint{}", i + 1), parent, &l.name, &origin);
+        cable_link(
+            &mut s,
+            &l.name,
+            -l.center_of_mass,
+            l.mass,
+            l.inertia,
+            l.axial_inertia,
         );
-        s.push_str("  </joint>\n");
-        let _ = writeln!(s, "  <link name=\"{}\">", attr(&l.name));
-        s.push_str("    <inertial>\n");
-        let _ = writeln!(
-            s,
-            "      <origin xyz=\"0 0 {}\" rpy=\"0 0 0\"/>",
-            num(-l.center_of_mass)
-        );
-        let _ = writeln!(s, "      <mass value=\"{}\"/>", num(l.mass));
-        let _ = writeln!(
-            s,
-            "      <inertia ixx=\"{0}\" ixy=\"0\" ixz=\"0\" iyy=\"{0}\" iyz=\"0\" izz=\"{1}\"/>",
-            num(l.inertia),
-            num(l.axial_inertia)
-        );
-        s.push_str("    </inertial>\n  </link>\n");
         parent = &l.name;
         origin = nalgebra::Vector3::new(0.0, 0.0, -l.length);
     }
     s.push_str("</robot>\n");
-    s
-}
-
-/// A number in the shortest form that reads back to the same f64 (no "-0").
-fn num(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else {
-        format!("{v:?}")
-    }
-}
-
-/// A number for people: 10 significant digits (0.827, not 0.8270000000000001).
-fn rounded(v: f64) -> String {
-    num(format!("{v:.9e}").parse().unwrap_or(v))
-}
-
-/// An attribute value, escaped.
-fn attr(v: &str) -> String {
-    v.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// Text that can sit inside an XML comment.
-fn comment_safe(v: &str) -> String {
-    let mut s = v.replace("--", "- -");
-    if s.ends_with('-') {
-        s.push(' ');
-    }
     s
 }
 

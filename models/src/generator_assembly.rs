@@ -26,11 +26,14 @@
 use std::fmt::Write as _;
 
 use nalgebra::{Matrix3, Vector3};
-use slung_geometry::frames::{convert_inertia, convert_vector};
+use slung_geometry::frames::convert_vector;
 
-use super::{attr, comment_safe, num, rounded, LinkSpec};
-use crate::urdf::{EXTENSION_NAMESPACE, THESIS_ROTOR_LAYOUT};
-use crate::{CableLink, Carrier, ModelError, Payload, PayloadAssembly, Quadrotor};
+use super::elements::{
+    attr, cable_link, comment_safe, num, prologue, rigid_link, rotors, rounded, spherical_joint,
+};
+use super::{empty_link_name, LinkSpec};
+use crate::urdf::EXTENSION_NAMESPACE;
+use crate::{Carrier, ModelError, Payload, PayloadAssembly, Quadrotor};
 
 /// A solid, homogeneous payload shape, centred on the payload's centre of mass with its
 /// axes along the payload body axes (thesis frame).
@@ -204,17 +207,7 @@ impl AssemblySpec {
                     .links
                     .iter()
                     .enumerate()
-                    .map(|(j, l)| CableLink {
-                        name: l
-                            .name
-                            .clone()
-                            .unwrap_or_else(|| format!("cable{}_link{}", i + 1, j + 1)),
-                        mass: l.mass,
-                        length: l.length,
-                        inertia: l.inertia,
-                        axial_inertia: l.axial_inertia,
-                        center_of_mass: l.center_of_mass.unwrap_or(l.length),
-                    })
+                    .map(|(j, l)| l.cable_link(|| format!("cable{}_link{}", i + 1, j + 1)))
                     .collect(),
                 attachment: c.attachment,
             })
@@ -234,10 +227,7 @@ impl AssemblySpec {
             }));
         for name in names {
             if name.trim().is_empty() {
-                return Err(ModelError::Invalid {
-                    element: self.name.clone(),
-                    problem: "a link name is empty".into(),
-                });
+                return Err(empty_link_name(&self.name));
             }
         }
         model.validate()?;
@@ -278,12 +268,7 @@ pub fn write_assembly_urdf(model: &PayloadAssembly) -> String {
 /// [`write_assembly_urdf`] with extra comment lines at the top.
 pub fn write_assembly_urdf_with_notes(model: &PayloadAssembly, notes: &[String]) -> String {
     let mut s = String::new();
-    s.push_str("<?xml version=\"1.0\"?>\n<!--\n");
-    let _ = writeln!(
-        s,
-        "  {}: written by slung_models::generator.",
-        comment_safe(&model.name)
-    );
+    prologue(&mut s, &model.name);
     for n in notes {
         for line in wrapped(&comment_safe(n), 88) {
             let _ = writeln!(s, "  {line}");
@@ -317,22 +302,8 @@ pub fn write_assembly_urdf_with_notes(model: &PayloadAssembly, notes: &[String])
             continue;
         };
         let _ = writeln!(s, "    <slung:vehicle link=\"{}\">", attr(&q.name));
-        let _ = writeln!(
-            s,
-            "      <slung:rotors arm_length=\"{}\" torque_coefficient=\"{}\" thrust_min=\"{}\" \
-             thrust_max=\"{}\">",
-            num(r.arm_length),
-            num(r.torque_coefficient),
-            num(r.thrust_min),
-            num(r.thrust_max)
-        );
-        for (i, axis, spin) in THESIS_ROTOR_LAYOUT {
-            let _ = writeln!(
-                s,
-                "        <slung:rotor index=\"{i}\" axis=\"{axis}\" spin=\"{spin}\"/>"
-            );
-        }
-        s.push_str("      </slung:rotors>\n    </slung:vehicle>\n");
+        rotors(&mut s, "      ", r);
+        s.push_str("    </slung:vehicle>\n");
     }
     s.push_str("  </slung:assembly>\n\n");
 
@@ -348,24 +319,19 @@ pub fn write_assembly_urdf_with_notes(model: &PayloadAssembly, notes: &[String])
         );
         let mut parent = &p.name;
         let mut origin = convert_vector(&c.attachment);
-        // Tree order, payload outward: link nᵢ first.
+        // Tree order, payload outward: link nᵢ first, each link's frame at its payload-side
+        // joint, its mass at (0, 0, l − c) (c from the vehicle end), the joint toward the
+        // vehicle at (0, 0, +l); the quadrotor last, joined at its centre of mass.
         for l in c.cable.iter().rev() {
             joint(&mut s, parent, &l.name, &origin);
-            let _ = writeln!(s, "  <link name=\"{}\">", attr(&l.name));
-            s.push_str("    <inertial>\n");
-            let _ = writeln!(
-                s,
-                "      <origin xyz=\"0 0 {}\" rpy=\"0 0 0\"/>",
-                num(l.length - l.center_of_mass)
+            cable_link(
+                &mut s,
+                &l.name,
+                l.length - l.center_of_mass,
+                l.mass,
+                l.inertia,
+                l.axial_inertia,
             );
-            let _ = writeln!(s, "      <mass value=\"{}\"/>", num(l.mass));
-            let _ = writeln!(
-                s,
-                "      <inertia ixx=\"{0}\" ixy=\"0\" ixz=\"0\" iyy=\"{0}\" iyz=\"0\" izz=\"{1}\"/>",
-                num(l.inertia),
-                num(l.axial_inertia)
-            );
-            s.push_str("    </inertial>\n  </link>\n");
             parent = &l.name;
             origin = Vector3::new(0.0, 0.0, l.length);
         }
@@ -396,43 +362,9 @@ fn wrapped(text: &str, width: usize) -> Vec<String> {
     lines
 }
 
-/// A spherical joint named after its child, at `origin` (URDF frame of the parent).
+/// An assembly's joints are named after their child: `{child}_joint`.
 fn joint(s: &mut String, parent: &str, child: &str, origin: &Vector3<f64>) {
-    let _ = writeln!(
-        s,
-        "  <joint name=\"{}_joint\" type=\"spherical\">",
-        attr(child)
-    );
-    let _ = writeln!(s, "    <parent link=\"{}\"/>", attr(parent));
-    let _ = writeln!(s, "    <child link=\"{}\"/>", attr(child));
-    let _ = writeln!(
-        s,
-        "    <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
-        num(origin.x),
-        num(origin.y),
-        num(origin.z)
-    );
-    s.push_str("  </joint>\n");
-}
-
-/// A rigid body (payload or quadrotor) with its centre of mass at its frame origin; `j`
-/// in the thesis body frame, written as T J T.
-fn rigid_link(s: &mut String, name: &str, mass: f64, j: &Matrix3<f64>) {
-    let j = convert_inertia(j);
-    let _ = writeln!(s, "  <link name=\"{}\">", attr(name));
-    s.push_str("    <inertial>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n");
-    let _ = writeln!(s, "      <mass value=\"{}\"/>", num(mass));
-    let _ = writeln!(
-        s,
-        "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>",
-        num(j[(0, 0)]),
-        num(j[(0, 1)]),
-        num(j[(0, 2)]),
-        num(j[(1, 1)]),
-        num(j[(1, 2)]),
-        num(j[(2, 2)])
-    );
-    s.push_str("    </inertial>\n  </link>\n");
+    spherical_joint(s, &format!("{child}_joint"), parent, child, origin);
 }
 
 #[cfg(test)]
