@@ -55,6 +55,19 @@ impl Measured for AssemblyState {
     }
 }
 
+/// The coordinates `M` of `state`, or the error of controller `name` for a state of
+/// another kind of system than its law reads.
+pub fn measured_as<'a, M: Measured + ?Sized>(
+    name: &str,
+    state: &'a SystemState,
+) -> Result<&'a M, ControlError> {
+    M::from_system(state).ok_or_else(|| ControlError::Failed {
+        name: name.to_string(),
+        t: state.t(),
+        problem: "the measured state is of another kind of system than the law's".into(),
+    })
+}
+
 /// One evaluation of a law.
 #[derive(Clone, Debug)]
 pub struct LawOutput<R, D> {
@@ -233,11 +246,7 @@ impl<L: ControlLaw> Controller for Integrated<L> {
         inputs: &mut [Input],
     ) -> Result<(), ControlError> {
         let name = self.law.name().to_string();
-        let m = L::Measured::from_system(measured).ok_or_else(|| ControlError::Failed {
-            name: name.clone(),
-            t: measured.t(),
-            problem: "the measured state is of another kind of system than the law's".into(),
-        })?;
+        let m = measured_as::<L::Measured>(&name, measured)?;
         let applied = self.step_measured(m, dt)?;
         if applied.len() != inputs.len() {
             return Err(ControlError::Failed {

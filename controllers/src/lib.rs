@@ -64,7 +64,7 @@ pub use diagnostics::Diagnostics;
 pub use flight_modes::{FlightMode, FlightPlan, Phase, SwitchCondition, ThrustPolicy};
 pub use gains::Gain;
 pub use geometric::{AdaptiveGains, GeometricController, GeometricState};
-pub use law::{ControlLaw, Integrated, LawOutput, Measured, StepRecord};
+pub use law::{measured_as, ControlLaw, Integrated, LawOutput, Measured, StepRecord};
 pub use linearization::CableLinearization;
 pub use mixer::{RotorMixer, Saturated};
 pub use open_loop::{OpenLoopSchedule, ScheduleSegment};

@@ -66,7 +66,7 @@ pub(crate) fn link(link: &CableLink, link_inertia: Real) -> MassProperties {
 }
 
 /// The model the engine actually simulates: `model` with each link's inertia replaced by
-/// what [`link_principal_inertia`] gives it. Run on this model, the analytic plant
+/// what `link_principal_inertia` gives it. Run on this model, the analytic plant
 /// simulates the same system as the engine (DESIGN.md §4, §5).
 pub fn engine_equivalent_model(model: &VehicleModel, link_inertia: Real) -> VehicleModel {
     let mut m = model.clone();

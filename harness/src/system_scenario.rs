@@ -52,29 +52,37 @@ pub fn load(path: &Path) -> Result<Box<dyn Scenario>, HarnessError> {
     })
 }
 
+/// The accessors both scenario forms answer from the fields they share (path, name,
+/// system, duration and the time grid).
+macro_rules! common_accessors {
+    () => {
+        fn path(&self) -> &Path {
+            &self.path
+        }
+        fn name(&self) -> &str {
+            &self.name
+        }
+        fn system(&self) -> &System {
+            &self.system
+        }
+        fn duration(&self) -> f64 {
+            self.duration
+        }
+        fn grid(&self) -> RunGrid {
+            RunGrid {
+                name: self.name.clone(),
+                steps: self.steps,
+                control_step: self.control_step,
+                output_every: self.output_every,
+            }
+        }
+    };
+}
+
 impl Scenario for VehicleScenario {
-    fn path(&self) -> &Path {
-        &self.path
-    }
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn system(&self) -> &System {
-        &self.system
-    }
+    common_accessors!();
     fn initial_state(&self) -> SystemState {
         SystemState::Vehicle(self.initial.clone())
-    }
-    fn duration(&self) -> f64 {
-        self.duration
-    }
-    fn grid(&self) -> RunGrid {
-        RunGrid {
-            name: self.name.clone(),
-            steps: self.steps,
-            control_step: self.control_step,
-            output_every: self.output_every,
-        }
     }
     fn build_plant(&self, kind: PlantKind) -> Result<Box<dyn Plant>, HarnessError> {
         crate::plants::build(kind, self)
@@ -92,28 +100,9 @@ impl Scenario for VehicleScenario {
 }
 
 impl Scenario for AssemblyScenario {
-    fn path(&self) -> &Path {
-        &self.path
-    }
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn system(&self) -> &System {
-        &self.system
-    }
+    common_accessors!();
     fn initial_state(&self) -> SystemState {
         SystemState::Assembly(self.initial.clone())
-    }
-    fn duration(&self) -> f64 {
-        self.duration
-    }
-    fn grid(&self) -> RunGrid {
-        RunGrid {
-            name: self.name.clone(),
-            steps: self.steps,
-            control_step: self.control_step,
-            output_every: self.output_every,
-        }
     }
     fn build_plant(&self, kind: PlantKind) -> Result<Box<dyn Plant>, HarnessError> {
         crate::assembly::build_plant(kind, self)

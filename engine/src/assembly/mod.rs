@@ -24,7 +24,7 @@
 //! - `state`: an [`AssemblyState`](slung_plant::AssemblyState) written into the joint
 //!   coordinates, and read back;
 //! - `energy`: the engine's own mechanical energy and body points;
-//! - `plant`: [`RapierAssemblyPlant`], the [`AssemblyPlant`](slung_plant::AssemblyPlant).
+//! - `plant`: [`RapierAssemblyPlant`], behind the one [`Plant`](slung_plant::Plant) trait.
 
 mod build;
 mod energy;

@@ -5,8 +5,8 @@
 //! starts, evaluates the pure law at the end state ([`Controller::probe_diagnostics`]).
 
 use slung_controllers::{
-    AssemblyControllerState, AssemblyDiagnostics, ControlError, ControlLaw, Controller, Integrated,
-    PayloadAssemblyController,
+    measured_as, AssemblyControllerState, AssemblyDiagnostics, ControlError, ControlLaw,
+    Controller, Integrated, PayloadAssemblyController,
 };
 use slung_plant::{AssemblyState, Input, SystemState};
 
@@ -29,14 +29,6 @@ impl InstrumentedAssembly {
     pub fn inner(&self) -> &Integrated<PayloadAssemblyController> {
         &self.inner
     }
-}
-
-fn assembly_state<'a>(name: &str, s: &'a SystemState) -> Result<&'a AssemblyState, ControlError> {
-    s.as_assembly().ok_or_else(|| ControlError::Failed {
-        name: name.to_string(),
-        t: s.t(),
-        problem: "the measured state is not that of a payload assembly".into(),
-    })
 }
 
 impl Controller for InstrumentedAssembly {
@@ -78,7 +70,7 @@ impl Controller for InstrumentedAssembly {
     }
 
     fn probe_diagnostics(&self, measured: &SystemState) -> Result<Option<Vec<f64>>, ControlError> {
-        let state = assembly_state(self.inner.name(), measured)?;
+        let state: &AssemblyState = measured_as(self.inner.name(), measured)?;
         // The law is pure: evaluating it at the end state does not advance it.
         let out = self.inner.law().evaluate(self.inner.own_state(), state)?;
         let sat = self

@@ -1,12 +1,13 @@
 //! Thesis Ch. 4 assemblies in the harness: n quadrotors on cables carrying one rigid
-//! payload. The counterpart of the single-vehicle modules, one concept per file:
+//! payload. What is particular to their TOML form and the §4.5 diagnostics; the run
+//! loop, the trace, the record and the recorded run are the harness's one pipeline
+//! (`crate::run`, `crate::trace`, `crate::run_record`, `crate::recorded_run`):
 //!
 //! * [`scenario`]: [`AssemblyScenario`] from TOML (docs/scenario-format.md, "Assemblies");
 //! * [`control`]: `[controller] kind = "payload-assembly"` (Prop. 4.3) or open-loop inputs;
 //! * [`plant`]: [`build_plant`] on either plant;
-//! * [`run`]: [`simulate`] and the diagnostics columns [`control_columns`];
-//! * [`trace`]: the trace CSV (docs/trace-format.md, "Assemblies");
-//! * [`recorded`]: a run in memory; [`record`]: `run.json`;
+//! * [`instrumented`]: the Ch. 4 controller with its `control.csv` diagnostics;
+//! * [`record`]: its resolved form in `run.json`;
 //! * [`summary`]: golden summaries; [`gains`]: `slung check-gains`; [`plot`]: the §4.5
 //!   panels.
 //!

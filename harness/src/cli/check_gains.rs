@@ -15,7 +15,7 @@ use crate::HarnessError;
 /// Arguments of `slung check-gains`.
 #[derive(Debug, Args)]
 pub struct CheckGainsArgs {
-    /// The scenario file (TOML) with a [controller].
+    /// The scenario file (TOML) with a `[controller]`.
     pub scenario: PathBuf,
     /// ψ₁ of Prop. 2.3 (default: Ψ at the start of the position phase + 0.01).
     #[arg(long, allow_negative_numbers = true)]

@@ -31,6 +31,7 @@ pub struct CrossvalArgs {
     pub scenarios: Vec<PathBuf>,
     /// A vehicle (URDF) to cross-validate on a generated hover-and-swing scenario; the
     /// scenario is written to SCENARIO_DIR/<model>-hover-swing.toml. May be repeated.
+    #[allow(rustdoc::invalid_html_tags)] // the text is the `--help` line, shown as written
     #[arg(long)]
     pub model: Vec<PathBuf>,
     /// Where `--model` writes its scenario (default: OUT); e.g. `scenarios` to keep it

@@ -6,7 +6,7 @@
 //! at that state without advancing it.
 
 use slung_controllers::{
-    ControlError, ControlLaw, Controller, Diagnostics, FlexibleCableController,
+    measured_as, ControlError, ControlLaw, Controller, Diagnostics, FlexibleCableController,
     GeometricController, Integrated, RotorMixer,
 };
 use slung_geometry::{link_errors, Vec3};
@@ -182,14 +182,6 @@ impl<L: OwnColumns> Instrumented<L> {
     }
 }
 
-fn vehicle_state<'a>(name: &str, s: &'a SystemState) -> Result<&'a State, ControlError> {
-    s.as_vehicle().ok_or_else(|| ControlError::Failed {
-        name: name.to_string(),
-        t: s.t(),
-        problem: "the measured state is not that of a vehicle with its cable".into(),
-    })
-}
-
 impl<L: OwnColumns> Controller for Instrumented<L> {
     fn name(&self) -> &str {
         self.inner.name()
@@ -201,7 +193,7 @@ impl<L: OwnColumns> Controller for Instrumented<L> {
         dt: f64,
         inputs: &mut [Input],
     ) -> Result<(), ControlError> {
-        let state = vehicle_state(self.inner.name(), measured)?;
+        let state: &State = measured_as(self.inner.name(), measured)?;
         let own = self.inner.own_state().clone();
         self.inner.step(measured, dt, inputs)?;
         let mut row = std::mem::take(&mut self.row);
@@ -237,7 +229,7 @@ impl<L: OwnColumns> Controller for Instrumented<L> {
     }
 
     fn probe_diagnostics(&self, measured: &SystemState) -> Result<Option<Vec<f64>>, ControlError> {
-        let state = vehicle_state(self.inner.name(), measured)?;
+        let state: &State = measured_as(self.inner.name(), measured)?;
         let own = self.inner.own_state();
         let out = self.inner.law().evaluate(own, state)?;
         let commanded = out.inputs[0];

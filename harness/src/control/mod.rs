@@ -3,7 +3,7 @@
 //! diagnostics written to `control.csv` (docs/trace-format.md), and the stability checks
 //! of `slung check-gains`.
 //!
-//! * [`file`]: the table as written; [`checks`]: value checks naming keys;
+//! * [`file`](mod@file): the table as written; [`checks`]: value checks naming keys;
 //! * [`references`], [`reference_spec`]: references x_d(t), R_d(t) and their tables;
 //! * [`geometric`], [`cable`]: the two kinds resolved into laws;
 //! * [`instrumented`]: the controller a run steps, recording its diagnostics;
