@@ -203,11 +203,26 @@ impl<L: ControlLaw> Integrated<L> {
                 ),
             });
         }
-        let n = out.inputs.len();
+        self.own = self.law.advance(&self.own, &out.rate, dt);
+        let record = self.record_of(out.inputs, out.diagnostics);
+        let record = self.last.insert(record);
+        Ok(&record.applied)
+    }
+
+    /// What a step commanding `commanded` would apply: each vehicle's command through
+    /// its mixer (rotor thrusts clamped, Ch. 2 §2.4) where it has one, as it is
+    /// otherwise. Pure, so that the end state's diagnostics can be evaluated without a
+    /// step.
+    pub fn record_of(
+        &self,
+        commanded: Vec<Input>,
+        diagnostics: L::Diagnostics,
+    ) -> StepRecord<L::Diagnostics> {
+        let n = commanded.len();
         let mut applied = Vec::with_capacity(n);
         let mut rotors = Vec::with_capacity(n);
         let mut saturated = Vec::with_capacity(n);
-        for (i, u) in out.inputs.iter().enumerate() {
+        for (i, u) in commanded.iter().enumerate() {
             match self.mixers.get(i).and_then(Option::as_ref) {
                 Some(m) => {
                     let s = m.saturate(u);
@@ -222,15 +237,13 @@ impl<L: ControlLaw> Integrated<L> {
                 }
             }
         }
-        self.own = self.law.advance(&self.own, &out.rate, dt);
-        let record = self.last.insert(StepRecord {
-            commanded: out.inputs,
+        StepRecord {
+            commanded,
             applied,
             rotors,
             saturated,
-            diagnostics: out.diagnostics,
-        });
-        Ok(&record.applied)
+            diagnostics,
+        }
     }
 }
 

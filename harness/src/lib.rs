@@ -14,10 +14,9 @@ pub mod run;
 pub mod run_record;
 pub mod scenario;
 pub mod summary;
-pub mod system_scenario;
 pub mod trace;
 pub mod trace_diff;
 pub mod trace_read;
 
 pub use error::HarnessError;
-pub use system_scenario::{load as load_scenario, Scenario};
+pub use scenario::{load as load_scenario, Scenario};

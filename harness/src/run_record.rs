@@ -1,6 +1,5 @@
 //! `run.json`: the scenario as resolved, versions, wall time and step count of one run,
-//! for scenarios of every kind (the vehicle scenario's resolved form is here, the
-//! assembly's in `crate::assembly::record`).
+//! for scenarios of every kind (docs/trace-format.md, "run.json").
 
 use std::path::Path;
 
@@ -8,9 +7,11 @@ use serde_json::{json, Value};
 use slung_geometry::Vec3;
 use slung_models::VehicleModel;
 
+use crate::control::payload_assembly::AssemblyControl;
 use crate::run::RunOutcome;
-use crate::scenario::{ControlSpec, VehicleScenario};
+use crate::scenario::{AssemblyScenario, ControlSpec, VehicleScenario};
 use crate::{HarnessError, Scenario};
+use slung_controllers::{AssemblyPrediction, PayloadFreeAxis};
 
 pub(crate) fn v3(v: &Vec3) -> Value {
     json!([v.x, v.y, v.z])
@@ -54,8 +55,8 @@ pub fn model_json(model: &VehicleModel) -> Value {
     })
 }
 
-/// The scenario as resolved.
-pub fn scenario_json(s: &VehicleScenario) -> Value {
+/// A vehicle scenario as resolved.
+pub fn vehicle_json(s: &VehicleScenario) -> Value {
     let control = match &s.control {
         ControlSpec::OpenLoop(sch) => json!({
             "kind": "open-loop",
@@ -66,10 +67,7 @@ pub fn scenario_json(s: &VehicleScenario) -> Value {
         ControlSpec::Geometric(g) => crate::control::describe::geometric(g),
         ControlSpec::FlexibleCable(c) => crate::control::describe::cable(c),
     };
-    json!({
-        "path": s.path.display().to_string(),
-        "name": s.name,
-        "description": s.description,
+    let value = json!({
         "model_source": s.model_source,
         "model": model_json(&s.model),
         "initial": {
@@ -81,18 +79,117 @@ pub fn scenario_json(s: &VehicleScenario) -> Value {
         },
         "disturbance": {"delta_x": v3(&s.delta_x), "delta_R": v3(&s.delta_r)},
         "control": control,
-        "duration": s.duration,
-        "control_step": s.control_step,
-        "output_step": s.control_step * s.output_every as f64,
+    });
+    with_common(
+        value,
+        s,
+        s.analytic.substeps,
+        format!("{:?}", s.analytic.solver),
+    )
+}
+
+/// An assembly scenario as resolved.
+pub fn assembly_json(s: &AssemblyScenario) -> Value {
+    let m = &s.model;
+    let control = match &s.control {
+        AssemblyControl::OpenLoop(u) => json!({
+            "kind": "open-loop",
+            "vehicles": u.iter().map(|u| json!({"f": u.f, "M": v3(&u.moment)})).collect::<Vec<_>>(),
+        }),
+        AssemblyControl::PayloadAssembly(c) => {
+            let l = &c.law;
+            json!({
+                "kind": "payload-assembly",
+                "name": l.name,
+                "x0_d": v3(&l.x0_d),
+                "free_axis": match l.lin.free_axis {
+                    PayloadFreeAxis::None => Value::Null,
+                    PayloadFreeAxis::Axis(a) => v3(&a),
+                },
+                "equilibrium_thrust": l.lin.equilibrium.thrust,
+                "lqr_scales": {
+                    "position": c.scales.position, "attitude": c.scales.attitude,
+                    "link": c.scales.link, "velocity": c.scales.velocity,
+                    "angular_velocity": c.scales.angular_velocity,
+                    "link_rate": c.scales.link_rate, "input": c.scales.input,
+                },
+                "k_R": l.attitude.k_r.max(), "k_Omega": l.attitude.k_omega.max(),
+                "k_I": l.attitude.k_i, "c2": l.attitude.c2,
+                "integral": l.integral.as_ref().map(|i| json!({"k_z": i.k_z, "sigma": i.sigma})),
+                "prediction": match l.prediction {
+                    AssemblyPrediction::MomentumResidual { tau } => json!({"momentum-residual": {"tau": tau}}),
+                    AssemblyPrediction::LinearModel => json!("linear-model"),
+                },
+                "mixer": c.mixer,
+            })
+        }
+    };
+    let value = json!({
+        "kind": "assembly",
+        "model_source": s.model_source,
+        "model": {
+            "name": m.name,
+            "payload": {"name": m.payload.name, "mass": m.payload.mass, "inertia": m3(&m.payload.inertia)},
+            "vehicles": m.carriers.iter().map(|c| json!({
+                "name": c.quadrotor.name,
+                "mass": c.quadrotor.mass,
+                "inertia": m3(&c.quadrotor.inertia),
+                "attachment": v3(&c.attachment),
+                "cable": c.cable.iter().map(|l| json!({
+                    "name": l.name, "mass": l.mass, "length": l.length, "inertia": l.inertia,
+                })).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
+            "total_mass": m.total_mass(),
+        },
+        "initial": {
+            "x": v3(&s.initial.payload.x),
+            "v": v3(&s.initial.payload.v),
+            "R": m3(&s.initial.payload.r),
+            "Omega": v3(&s.initial.payload.omega),
+            "vehicles": s.initial.carriers.iter().map(|c| json!({
+                "R": m3(&c.r),
+                "Omega": v3(&c.omega),
+                "links": c.links.iter().map(|l| json!({"q": v3(&l.q), "omega": v3(&l.omega)})).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
+        },
+        "disturbance": (0..m.vehicle_count()).map(|i| json!({
+            "delta_x": v3(&s.disturbance.force(i)),
+            "delta_R": v3(&s.disturbance.moment(i)),
+        })).collect::<Vec<_>>(),
+        "control": control,
+    });
+    with_common(
+        value,
+        s,
+        s.analytic.substeps,
+        format!("{:?}", s.analytic.solver),
+    )
+}
+
+/// `value` (a scenario's own resolved parts) with what every scenario resolves the same
+/// way: where it came from, its time grid and its plant options.
+fn with_common(mut value: Value, s: &dyn Scenario, substeps: usize, solver: String) -> Value {
+    let grid = s.grid();
+    let common = json!({
+        "path": s.path().display().to_string(),
+        "name": s.name(),
+        "description": s.description(),
+        "duration": s.duration(),
+        "control_step": grid.control_step,
+        "output_step": grid.control_step * grid.output_every as f64,
         "plant": {
             "analytic": {
-                "substeps": s.analytic.substeps,
-                "solver": format!("{:?}", s.analytic.solver).to_lowercase(),
+                "substeps": substeps,
+                "solver": solver.to_lowercase(),
                 "integrator": "RKMK4 (Lie-group Runge–Kutta–Munthe-Kaas, order 4)",
             },
-            "rapier": serde_json::to_value(&s.rapier).unwrap_or(Value::Null),
+            "rapier": serde_json::to_value(s.rapier()).unwrap_or(Value::Null),
         },
-    })
+    });
+    if let (Value::Object(v), Value::Object(c)) = (&mut value, common) {
+        v.extend(c);
+    }
+    value
 }
 
 /// The whole record of one run of `s` on `plant`, of either kind.

@@ -1,13 +1,17 @@
 //! Small, rounded summaries of a run for golden snapshots (DESIGN.md §7): a few metrics
 //! and a coarse trace sampled every 0.1 s, at a fixed number of significant digits, so
 //! that insta's exact text comparison catches any change of behaviour but not noise.
+//! One summary for every kind of scenario; what it measures follows the system: the
+//! payload's excursion for a vehicle with its cable (Ch. 2–3), the payload errors of
+//! §4.5 and the thrust range for an assembly (Ch. 4).
 
 use std::fmt::Write;
 
+use slung_models::System;
+
 use crate::plants::PlantKind;
-use crate::recorded_run::run_recorded;
-use crate::scenario::VehicleScenario;
-use crate::HarnessError;
+use crate::recorded_run::{run_recorded, RecordedRun};
+use crate::{HarnessError, Scenario};
 
 /// Significant digits of every number in a summary.
 pub const DIGITS: usize = 6;
@@ -27,95 +31,184 @@ pub fn round(v: f64) -> String {
     format!("{:.*e}", DIGITS - 1, v)
 }
 
-/// A full-rate run of `scenario` on `kind`, in memory: the trace columns and rows.
-pub fn run_in_memory(
-    scenario: &VehicleScenario,
-    kind: PlantKind,
-) -> Result<(Vec<String>, Vec<Vec<f64>>), HarnessError> {
+/// The golden summary of `scenario` on `kind` (run for the scenario's whole duration).
+pub fn summary(scenario: &dyn Scenario, kind: PlantKind) -> Result<String, HarnessError> {
     let r = run_recorded(scenario, kind)?;
-    Ok((r.trace_columns, r.trace))
-}
-
-/// The golden summary of `scenario` on `kind`.
-pub fn summary(scenario: &VehicleScenario, kind: PlantKind) -> Result<String, HarnessError> {
-    let (cols, rows) = run_in_memory(scenario, kind)?;
-    let m = &scenario.model;
-    let mut s = String::new();
-    let _ = writeln!(s, "scenario: {}", scenario.name);
-    let _ = writeln!(s, "plant: {}", kind.name());
+    let system = scenario.system();
+    let grid = scenario.grid();
+    let output_step = grid.control_step * grid.output_every as f64;
+    let mut out = String::new();
+    let _ = writeln!(out, "scenario: {}", scenario.name());
+    let _ = writeln!(out, "plant: {}", kind.name());
+    let vehicles = match system {
+        System::Vehicle(_) => String::new(),
+        System::Assembly(a) => format!("{} vehicles, ", a.vehicle_count()),
+    };
     let _ = writeln!(
-        s,
-        "model: {} ({} cable links, total mass {} kg)",
-        m.name,
-        m.link_count(),
-        round(m.total_mass())
+        out,
+        "model: {} ({vehicles}{} cable links, total mass {} kg)",
+        system.name(),
+        system.link_count(),
+        round(system.total_mass())
     );
     let _ = writeln!(
-        s,
+        out,
         "steps: {} of {} s, output every {} s",
-        scenario.steps,
-        round(scenario.control_step),
-        round(scenario.control_step * scenario.output_every as f64)
+        grid.steps,
+        round(grid.control_step),
+        round(output_step)
     );
-    // Metrics: the final state of every body, and the extremes of the payload.
-    let last = &rows[rows.len() - 1];
-    let _ = writeln!(s, "final:");
-    let q = &m.quadrotor.name;
-    let mut bodies = vec![q.clone()];
-    bodies.extend(m.cable.iter().map(|l| l.name.clone()));
-    let idx = |name: &str| cols.iter().position(|c| c == name);
-    for b in &bodies {
+    let last = r.trace.len() - 1;
+    let _ = writeln!(out, "final:");
+    for b in summarised_bodies(system) {
         let vals: Vec<String> = ["x", "y", "z", "vx", "vy", "vz"]
             .iter()
-            .filter_map(|k| idx(&format!("{b}.{k}")).map(|j| round(last[j])))
+            .filter_map(|k| r.series(&format!("{b}.{k}")).map(|v| round(v[last])))
             .collect();
-        let _ = writeln!(s, "  {b} x,v: {}", vals.join(" "));
+        let _ = writeln!(out, "  {b} x,v: {}", vals.join(" "));
     }
-    let payload = bodies[bodies.len() - 1].clone();
-    if let (Some(jx), Some(jz)) = (idx(&format!("{payload}.x")), idx(&format!("{payload}.z"))) {
-        let zmax = rows.iter().map(|r| r[jz]).fold(f64::NEG_INFINITY, f64::max);
-        let zmin = rows.iter().map(|r| r[jz]).fold(f64::INFINITY, f64::min);
-        let x0 = &rows[0][jx..jx + 3];
-        let dmax = rows
-            .iter()
-            .map(|r| {
-                ((r[jx] - x0[0]).powi(2)
-                    + (r[jx + 1] - x0[1]).powi(2)
-                    + (r[jx + 2] - x0[2]).powi(2))
-                .sqrt()
-            })
-            .fold(0.0, f64::max);
-        let _ = writeln!(
-            s,
-            "  {payload} z range: {} .. {}, max distance from start {}",
-            round(zmin),
-            round(zmax),
-            round(dmax)
-        );
+    match system {
+        System::Vehicle(_) => payload_excursion(&r, system, &mut out),
+        System::Assembly(a) => payload_errors(&r, a.vehicle_count(), &mut out),
     }
-    // The coarse trace.
-    let every = ((SAMPLE_INTERVAL / (scenario.control_step * scenario.output_every as f64)).round()
-        as usize)
-        .max(1);
+    let every = ((SAMPLE_INTERVAL / output_step).round() as usize).max(1);
+    let series: Vec<(String, Vec<f64>)> = coarse_columns(system)
+        .into_iter()
+        .filter_map(|c| r.series(&c).map(|v| (c, v)))
+        .collect();
+    let _ = writeln!(out, "trace every {} s:", round(SAMPLE_INTERVAL));
+    let names: Vec<&str> = series.iter().map(|(n, _)| n.as_str()).collect();
+    let _ = writeln!(out, "  {}", names.join(" "));
+    for k in (0..r.trace.len()).step_by(every) {
+        let vals: Vec<String> = series.iter().map(|(_, v)| round(v[k])).collect();
+        let _ = writeln!(out, "  {}", vals.join(" "));
+    }
+    Ok(out)
+}
+
+/// The bodies whose final position and velocity a summary states: the quadrotor and
+/// every link of a vehicle's cable; an assembly's payload and its quadrotors.
+fn summarised_bodies(system: &System) -> Vec<String> {
+    match system {
+        System::Vehicle(_) => system.body_names().iter().map(|s| s.to_string()).collect(),
+        System::Assembly(a) => std::iter::once(a.payload.name.clone())
+            .chain(a.carriers.iter().map(|c| c.quadrotor.name.clone()))
+            .collect(),
+    }
+}
+
+/// The name of the body at the cable's end (the quadrotor itself without a cable).
+fn cable_end(system: &System) -> String {
+    system
+        .body_names()
+        .last()
+        .map(|s| s.to_string())
+        .unwrap_or_default()
+}
+
+/// The columns of the coarse trace: the quadrotor's pose, rates and inputs and the
+/// cable end's position (Ch. 2–3); the payload's position and e₃ column of R₀, each
+/// vehicle's thrust and R e₃ component, and e_q (Ch. 4).
+fn coarse_columns(system: &System) -> Vec<String> {
     let mut keep: Vec<String> = vec!["t".into()];
-    for k in [
-        "x", "y", "z", "R13", "R23", "R33", "Wx", "Wy", "Wz", "f", "M1", "M2", "M3",
-    ] {
-        keep.push(format!("{q}.{k}"));
-    }
-    if m.link_count() > 0 {
-        for k in ["x", "y", "z"] {
-            keep.push(format!("{payload}.{k}"));
+    match system {
+        System::Vehicle(m) => {
+            let q = &m.quadrotor.name;
+            for k in [
+                "x", "y", "z", "R13", "R23", "R33", "Wx", "Wy", "Wz", "f", "M1", "M2", "M3",
+            ] {
+                keep.push(format!("{q}.{k}"));
+            }
+            if m.link_count() > 0 {
+                let p = cable_end(system);
+                for k in ["x", "y", "z"] {
+                    keep.push(format!("{p}.{k}"));
+                }
+            }
+        }
+        System::Assembly(a) => {
+            let p = &a.payload.name;
+            for k in ["x", "y", "z", "R13", "R23", "R33"] {
+                keep.push(format!("{p}.{k}"));
+            }
+            for c in &a.carriers {
+                keep.push(format!("{}.f", c.quadrotor.name));
+                keep.push(format!("{}.R33", c.quadrotor.name));
+            }
+            keep.push("e_q".into());
         }
     }
-    let js: Vec<usize> = keep.iter().filter_map(|c| idx(c)).collect();
-    let _ = writeln!(s, "trace every {} s:", round(SAMPLE_INTERVAL));
-    let _ = writeln!(s, "  {}", keep.join(" "));
-    for r in rows.iter().step_by(every) {
-        let vals: Vec<String> = js.iter().map(|&j| round(r[j])).collect();
-        let _ = writeln!(s, "  {}", vals.join(" "));
+    keep
+}
+
+/// The cable end's height range and largest distance from its start.
+fn payload_excursion(r: &RecordedRun, system: &System, out: &mut String) {
+    let payload = cable_end(system);
+    let (Some(x), Some(y), Some(z)) = (
+        r.series(&format!("{payload}.x")),
+        r.series(&format!("{payload}.y")),
+        r.series(&format!("{payload}.z")),
+    ) else {
+        return;
+    };
+    let zmax = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let zmin = z.iter().copied().fold(f64::INFINITY, f64::min);
+    let dmax = (0..x.len())
+        .map(|k| ((x[k] - x[0]).powi(2) + (y[k] - y[0]).powi(2) + (z[k] - z[0]).powi(2)).sqrt())
+        .fold(0.0, f64::max);
+    let _ = writeln!(
+        out,
+        "  {payload} z range: {} .. {}, max distance from start {}",
+        round(zmin),
+        round(zmax),
+        round(dmax)
+    );
+}
+
+/// The §4.5 quantities of a closed-loop assembly run: ‖e_x₀‖ at the end and when it
+/// last exceeded 1 cm, Ψ₀, the largest Ψᵢ, e_q, e_ω at the end, and the range of fᵢ.
+fn payload_errors(r: &RecordedRun, n: usize, out: &mut String) {
+    let (Some(ex), Some(ey), Some(ez)) = (r.series("ex1"), r.series("ex2"), r.series("ex3")) else {
+        return;
+    };
+    let last = ex.len() - 1;
+    let e: Vec<f64> = (0..ex.len())
+        .map(|k| (ex[k] * ex[k] + ey[k] * ey[k] + ez[k] * ez[k]).sqrt())
+        .collect();
+    let t = r.times();
+    let settle = (0..e.len())
+        .rev()
+        .find(|&k| e[k] > 0.01)
+        .map(|k| t[(k + 1).min(last)])
+        .unwrap_or(0.0);
+    let _ = writeln!(
+        out,
+        "  |e_x0| {}, last above 1 cm at {} s",
+        round(e[last]),
+        round(settle)
+    );
+    let psi_i = (1..=n)
+        .filter_map(|i| r.series(&format!("Psi{i}")).map(|v| v[last]))
+        .fold(0.0, f64::max);
+    let (mut fmin, mut fmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 1..=n {
+        if let Some(f) = r.series(&format!("f{i}")) {
+            for v in f {
+                fmin = fmin.min(v);
+                fmax = fmax.max(v);
+            }
+        }
     }
-    Ok(s)
+    let at_end = |c: &str| r.series(c).map(|v| v[last]).unwrap_or(f64::NAN);
+    let _ = writeln!(
+        out,
+        "  Psi0 {}, max Psi_i {}, e_q {}, e_omega {}",
+        round(at_end("Psi0")),
+        round(psi_i),
+        round(at_end("e_q")),
+        round(at_end("e_omega")),
+    );
+    let _ = writeln!(out, "  f_i range {} .. {} N", round(fmin), round(fmax));
 }
 
 #[cfg(test)]

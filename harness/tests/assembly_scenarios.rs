@@ -6,10 +6,10 @@
 use std::path::{Path, PathBuf};
 
 use slung_harness::assembly::gains::check_assembly_gains;
-use slung_harness::assembly::{build_plant, scenario_kind, AssemblyScenario, ScenarioKind};
 use slung_harness::plants::PlantKind;
 use slung_harness::recorded_run::run_recorded;
 use slung_harness::run::simulate;
+use slung_harness::scenario::{scenario_kind, AssemblyScenario, ScenarioKind};
 use slung_harness::Scenario;
 
 fn models() -> PathBuf {
@@ -216,7 +216,7 @@ fn a_diverging_open_loop_run_is_an_error_not_a_panic() {
         "[[input.vehicles]]\nf = 20000.0\n[[input.vehicles]]\nf = 20000.0\n"
     );
     let s = parse(&text).unwrap();
-    let mut plant = build_plant(PlantKind::Analytic, &s).unwrap();
+    let mut plant = s.build_plant(PlantKind::Analytic).unwrap();
     let mut controller = s.controller();
     let e = simulate(
         &s.grid(),

@@ -15,9 +15,9 @@
 
 use std::path::PathBuf;
 
-use slung_harness::assembly::AssemblyScenario;
 use slung_harness::plants::PlantKind;
 use slung_harness::recorded_run::{run_recorded, RecordedRun as RecordedAssemblyRun};
+use slung_harness::scenario::AssemblyScenario;
 
 fn load(name: &str) -> AssemblyScenario {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -8,9 +8,9 @@ use nalgebra::Complex;
 use slung_controllers::stability::Condition;
 use slung_controllers::{closed_loop_eigenvalues, controllability, PayloadFreeAxis};
 
-use super::control::AssemblyControl;
-use super::scenario::AssemblyScenario;
 use crate::control::gain_check::{GainReport, ReportSection};
+use crate::control::payload_assembly::AssemblyControl;
+use crate::scenario::AssemblyScenario;
 use crate::HarnessError;
 
 fn condition(name: impl Into<String>, value: f64, relation: &'static str, bound: f64) -> Condition {

@@ -7,9 +7,9 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::assembly::gains::check_assembly_gains;
-use crate::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::control::gain_check::{check_gains, DomainOverrides};
 use crate::scenario::VehicleScenario;
+use crate::scenario::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::HarnessError;
 
 /// Arguments of `slung check-gains`.

@@ -11,15 +11,16 @@ use rayon::prelude::*;
 use slung_analytic::{AnalyticOptions, AnalyticPlant};
 use slung_plant::PlantError;
 
-use crate::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::crossval::hover_swing::hover_and_swing;
 use crate::crossval::{
     study, write_report, AssemblySubject, Sample, Study, StudyOptions, VehicleSubject,
 };
-use crate::plants::{self, engine_equivalent_model, PlantKind};
+use crate::plants::{engine_equivalent_model, PlantKind};
+use crate::scenario::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::scenario::{CrossvalOptions, VehicleScenario};
 use crate::summary::round;
 use crate::HarnessError;
+use crate::Scenario;
 
 /// The ladder of `--long`: what the CI-sized default is checked against by hand.
 pub const LONG_LADDER: [usize; 6] = [2, 4, 8, 16, 32, 64];
@@ -79,9 +80,8 @@ pub fn engine_plant(
     s: &VehicleScenario,
     k: usize,
 ) -> Result<Box<dyn slung_plant::Plant>, PlantError> {
-    let mut s = s.clone();
-    s.rapier.substeps = k;
-    plants::build(PlantKind::Rapier, &s)
+    s.build_plant_with(PlantKind::Rapier, &s.system, k)
+        .map_err(|e| PlantError::Input(e.to_string()))
 }
 
 /// The study options of a scenario's `[crossval]` table with the command line's

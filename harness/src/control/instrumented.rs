@@ -1,127 +1,54 @@
-//! The controller a closed-loop Ch. 2–3 run steps: an [`Integrated`] law from
+//! The controller a closed-loop run steps: an [`Integrated`] law from
 //! `slung_controllers`, wrapped so that every step leaves a row of diagnostics (the
 //! columns of `control.csv`, docs/trace-format.md) that the run loop reads through
 //! [`Controller::last_diagnostics`]. The last trace row (at the end time, where no step
 //! starts) is filled by [`Controller::probe_diagnostics`], which evaluates the pure law
-//! at that state without advancing it.
+//! at that state without advancing it. One wrapper for every law; what a row holds is
+//! the law's ([`DiagnosticRow`]: `vehicle_diagnostics.rs` for Ch. 2–3,
+//! `assembly_diagnostics.rs` for Ch. 4).
 
 use slung_controllers::{
-    measured_as, ControlError, ControlLaw, Controller, Diagnostics, FlexibleCableController,
-    GeometricController, Integrated, RotorMixer,
+    measured_as, ControlError, ControlLaw, Controller, Integrated, RotorMixer, StepRecord,
 };
-use slung_geometry::{link_errors, Vec3};
-use slung_models::VehicleModel;
-use slung_plant::{Input, State, SystemState};
+use slung_models::System;
+use slung_plant::{Input, SystemState};
 
-/// The own-state columns of a Ch. 2–3 law (adaptive estimates, integrals).
-pub trait OwnColumns: ControlLaw<Measured = State, Diagnostics = Diagnostics> {
-    /// Their names.
-    fn own_columns(&self) -> Vec<String>;
-    /// Their values for `own`.
-    fn own_values(&self, own: &Self::Own, out: &mut Vec<f64>);
+/// A law whose steps leave a row of `control.csv`.
+pub trait DiagnosticRow: ControlLaw {
+    /// The column names on `system`.
+    fn diagnostic_columns(&self, system: &System) -> Vec<String>;
+    /// The row of a step at `measured` from own state `own` that did `step`, into
+    /// `out`; `allocation` holds each vehicle's rotor allocation where its model has
+    /// rotor data (rotor thrusts are reported without a mixer too).
+    fn diagnostic_row(
+        &self,
+        measured: &Self::Measured,
+        own: &Self::Own,
+        step: &StepRecord<Self::Diagnostics>,
+        allocation: &[Option<RotorMixer>],
+        out: &mut Vec<f64>,
+    );
 }
-
-impl OwnColumns for GeometricController {
-    fn own_columns(&self) -> Vec<String> {
-        let mut c: Vec<String> = (1..=self.params_x).map(|i| format!("theta_x{i}")).collect();
-        c.extend((1..=self.params_r).map(|i| format!("theta_R{i}")));
-        c
-    }
-
-    fn own_values(&self, own: &Self::Own, out: &mut Vec<f64>) {
-        out.extend(own.theta_x.iter());
-        out.extend(own.theta_r.iter());
-    }
-}
-
-impl OwnColumns for FlexibleCableController {
-    fn own_columns(&self) -> Vec<String> {
-        ["eI1", "eI2", "eI3", "ez1", "ez2", "ez3"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect()
-    }
-
-    fn own_values(&self, own: &Self::Own, out: &mut Vec<f64>) {
-        out.extend(own.e_i.iter());
-        // The δx block of e_𝐱 (the part K_z = [k_z I₃, 0, …] uses).
-        out.extend(own.e_x.iter().take(3));
-    }
-}
-
-/// The fixed columns of every closed-loop run, before the own-state and link columns.
-pub const BASE_COLUMNS: &[&str] = &[
-    "t",
-    "mode",
-    "Psi",
-    "eR1",
-    "eR2",
-    "eR3",
-    "eW1",
-    "eW2",
-    "eW3",
-    "Wd1",
-    "Wd2",
-    "Wd3",
-    "Wc1",
-    "Wc2",
-    "Wc3",
-    "Rc11",
-    "Rc12",
-    "Rc13",
-    "Rc21",
-    "Rc22",
-    "Rc23",
-    "Rc31",
-    "Rc32",
-    "Rc33",
-    "xd1",
-    "xd2",
-    "xd3",
-    "ex1",
-    "ex2",
-    "ex3",
-    "vd1",
-    "vd2",
-    "vd3",
-    "f_cmd",
-    "M1_cmd",
-    "M2_cmd",
-    "M3_cmd",
-    "f",
-    "M1",
-    "M2",
-    "M3",
-    "rotor1",
-    "rotor2",
-    "rotor3",
-    "rotor4",
-    "saturated",
-    "u1",
-    "u2",
-    "u3",
-];
 
 /// An [`Integrated`] law that records its diagnostics.
-pub struct Instrumented<L: OwnColumns> {
+pub struct Instrumented<L: ControlLaw> {
     inner: Integrated<L>,
-    mixer: Option<RotorMixer>,
-    allocation: Option<RotorMixer>,
-    model: VehicleModel,
+    system: System,
+    allocation: Vec<Option<RotorMixer>>,
     /// The row of the last step.
     row: Vec<f64>,
 }
 
-impl<L: OwnColumns> Instrumented<L> {
-    /// `law` for `model`, through `mixer` when given. Rotor thrusts are reported whenever
-    /// the model has rotors (unclamped when there is no mixer).
-    pub fn new(law: L, mixer: Option<RotorMixer>, model: &VehicleModel) -> Self {
-        let inner = Integrated::new(law).with_mixers(vec![mixer]);
+impl<L: DiagnosticRow> Instrumented<L> {
+    /// `inner` (with its mixers) controlling `system`.
+    pub fn new(inner: Integrated<L>, system: &System) -> Self {
         Self {
             inner,
-            mixer,
-            allocation: model.quadrotor.rotors.as_ref().map(RotorMixer::new),
-            model: model.clone(),
+            allocation: system
+                .quadrotors()
+                .map(|q| q.rotors.as_ref().map(RotorMixer::new))
+                .collect(),
+            system: system.clone(),
             row: Vec::new(),
         }
     }
@@ -130,59 +57,9 @@ impl<L: OwnColumns> Instrumented<L> {
     pub fn inner(&self) -> &Integrated<L> {
         &self.inner
     }
-
-    #[allow(clippy::too_many_arguments)]
-    fn sample(
-        &self,
-        state: &State,
-        commanded: &Input,
-        applied: &Input,
-        rotors: Option<[f64; 4]>,
-        saturated: bool,
-        d: &Diagnostics,
-        own: &L::Own,
-        v: &mut Vec<f64>,
-    ) {
-        v.clear();
-        let b = &state.body;
-        v.push(state.t);
-        v.push(d.mode as f64);
-        v.push(d.attitude.psi);
-        v.extend(d.attitude.e_r.iter());
-        v.extend(d.attitude.e_omega.iter());
-        v.extend((b.omega - d.attitude.e_omega).iter());
-        v.extend(d.omega_c.iter());
-        for i in 0..3 {
-            for j in 0..3 {
-                v.push(d.r_c[(i, j)]);
-            }
-        }
-        let nan3 = Vec3::repeat(f64::NAN);
-        v.extend(d.e_x.map(|e| b.x - e).unwrap_or(nan3).iter());
-        v.extend(d.e_x.unwrap_or(nan3).iter());
-        v.extend(d.e_v.map(|e| b.v - e).unwrap_or(nan3).iter());
-        v.push(commanded.f);
-        v.extend(commanded.moment.iter());
-        v.push(applied.f);
-        v.extend(applied.moment.iter());
-        let rotors = rotors.or_else(|| self.allocation.map(|m| m.rotor_thrusts(applied)));
-        v.extend(rotors.unwrap_or([f64::NAN; 4]));
-        v.push(if saturated { 1.0 } else { 0.0 });
-        let u: Vec3 = -(b.r.column(2) * applied.f);
-        v.extend(u.iter());
-        self.inner.law().own_values(own, v);
-        if !state.links.is_empty() {
-            let q: Vec<Vec3> = state.links.iter().map(|l| l.q).collect();
-            let w: Vec<Vec3> = state.links.iter().map(|l| l.omega).collect();
-            let e = link_errors(&q, &w, &Vec3::z(), &Vec3::zeros());
-            v.push(e.e_q);
-            v.push(e.e_omega);
-            v.extend(q.iter().map(|q| q.z.clamp(-1.0, 1.0).acos()));
-        }
-    }
 }
 
-impl<L: OwnColumns> Controller for Instrumented<L> {
+impl<L: DiagnosticRow> Controller for Instrumented<L> {
     fn name(&self) -> &str {
         self.inner.name()
     }
@@ -193,35 +70,22 @@ impl<L: OwnColumns> Controller for Instrumented<L> {
         dt: f64,
         inputs: &mut [Input],
     ) -> Result<(), ControlError> {
-        let state: &State = measured_as(self.inner.name(), measured)?;
+        let state: &L::Measured = measured_as(self.inner.name(), measured)?;
         let own = self.inner.own_state().clone();
         self.inner.step(measured, dt, inputs)?;
-        let mut row = std::mem::take(&mut self.row);
-        if let Some(r) = self.inner.last_step() {
-            self.sample(
-                state,
-                &r.commanded[0],
-                &r.applied[0],
-                r.rotors[0],
-                r.saturated[0],
-                &r.diagnostics,
-                &own,
-                &mut row,
-            );
-        }
-        self.row = row;
+        let step = self.inner.last_step().ok_or_else(|| ControlError::Failed {
+            name: self.inner.name().to_string(),
+            t: measured.t(),
+            problem: "the controller kept no record of its step".into(),
+        })?;
+        self.inner
+            .law()
+            .diagnostic_row(state, &own, step, &self.allocation, &mut self.row);
         Ok(())
     }
 
     fn diagnostic_columns(&self) -> Vec<String> {
-        let mut c: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
-        c.extend(self.inner.law().own_columns());
-        if self.model.link_count() > 0 {
-            c.push("e_q".into());
-            c.push("e_omega".into());
-            c.extend((1..=self.model.link_count()).map(|i| format!("defl{i}")));
-        }
-        c
+        self.inner.law().diagnostic_columns(&self.system)
     }
 
     fn last_diagnostics(&self) -> Option<&[f64]> {
@@ -229,28 +93,15 @@ impl<L: OwnColumns> Controller for Instrumented<L> {
     }
 
     fn probe_diagnostics(&self, measured: &SystemState) -> Result<Option<Vec<f64>>, ControlError> {
-        let state: &State = measured_as(self.inner.name(), measured)?;
+        let state: &L::Measured = measured_as(self.inner.name(), measured)?;
         let own = self.inner.own_state();
+        // The law is pure: evaluating it at the end state does not advance it.
         let out = self.inner.law().evaluate(own, state)?;
-        let commanded = out.inputs[0];
-        let (applied, rotors, saturated) = match &self.mixer {
-            Some(m) => {
-                let s = m.saturate(&commanded);
-                (s.input, Some(s.rotors), s.clamped)
-            }
-            None => (commanded, None, false),
-        };
+        let step = self.inner.record_of(out.inputs, out.diagnostics);
         let mut row = Vec::with_capacity(64);
-        self.sample(
-            state,
-            &commanded,
-            &applied,
-            rotors,
-            saturated,
-            &out.diagnostics,
-            own,
-            &mut row,
-        );
+        self.inner
+            .law()
+            .diagnostic_row(state, own, &step, &self.allocation, &mut row);
         Ok(Some(row))
     }
 }

@@ -10,6 +10,7 @@
 //!   [`control_trace`]: `control.csv`;
 //! * [`gain_check`]: Props. 2.2, 2.3 and the eigenvalues of 𝔸 as a report.
 
+pub mod assembly_diagnostics;
 pub mod cable;
 pub mod checks;
 pub mod control_trace;
@@ -18,10 +19,13 @@ pub mod file;
 pub mod gain_check;
 pub mod geometric;
 pub mod instrumented;
+pub mod payload_assembly;
 pub mod reference_spec;
 pub mod references;
+pub mod vehicle_diagnostics;
 
-use slung_controllers::{Controller, OpenLoopSchedule, RotorMixer};
+use instrumented::Instrumented;
+use slung_controllers::{Controller, Integrated, OpenLoopSchedule, RotorMixer};
 use slung_models::VehicleModel;
 
 use crate::scenario::{ControlSpec, VehicleScenario};
@@ -31,18 +35,15 @@ use file::{ControllerSection, MixerChoice};
 /// schedule, or its closed-loop law with the diagnostics of `control.csv`
 /// ([`instrumented::Instrumented`]).
 pub fn controller_for(scenario: &VehicleScenario) -> Box<dyn Controller> {
-    let model = &scenario.model;
     match &scenario.control {
         ControlSpec::OpenLoop(s) => Box::new(OpenLoopSchedule::clone(s)),
-        ControlSpec::Geometric(g) => Box::new(instrumented::Instrumented::new(
-            g.law.clone(),
-            g.mixer,
-            model,
+        ControlSpec::Geometric(g) => Box::new(Instrumented::new(
+            Integrated::new(g.law.clone()).with_mixers(vec![g.mixer]),
+            &scenario.system,
         )),
-        ControlSpec::FlexibleCable(c) => Box::new(instrumented::Instrumented::new(
-            c.law.clone(),
-            c.mixer,
-            model,
+        ControlSpec::FlexibleCable(c) => Box::new(Instrumented::new(
+            Integrated::new(c.law.clone()).with_mixers(vec![c.mixer]),
+            &scenario.system,
         )),
     }
 }
@@ -73,19 +74,6 @@ pub fn mixer(
         m.thrust_min = f64::NEG_INFINITY;
     }
     Ok(Some(m))
-}
-
-/// The message for a scenario with both `[input]` and `[controller]` (`both`) or neither.
-pub fn not_exactly_one(both: bool) -> String {
-    if both {
-        "both [input] and [controller]: a scenario is open loop ([[input.segments]]) or \
-         closed loop ([controller]), not both"
-            .into()
-    } else {
-        "no [input] schedule and no [controller]: an open-loop scenario needs \
-         [[input.segments]], a closed-loop one a [controller] table"
-            .into()
-    }
 }
 
 /// The controller `section` describes, for `model` on a control grid of `control_step`.
@@ -181,7 +169,7 @@ position = { kind = "hover", x = [0.0, 0.0, 0.0] }
             &format!("{GEOMETRIC}\n[[input.segments]]\nf = \"hover\"\n"),
             "both [input] and [controller]",
         );
-        rejected("", "no [input] schedule and no [controller]");
+        rejected("", "no [input] and no [controller]");
     }
 
     #[test]

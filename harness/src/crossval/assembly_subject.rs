@@ -8,9 +8,9 @@ use slung_geometry::{exp_so3, project_tangent, Vec3};
 use super::quantities::{sample, Layout, Sample};
 use super::sensitivity::{tilt, INERTIA_CHANGE, TILT};
 use super::study::Subject;
-use crate::assembly::{build_plant_with, engine_equivalent, AssemblyScenario};
 use crate::plants::PlantKind;
 use crate::run::simulate;
+use crate::scenario::AssemblyScenario;
 use crate::{HarnessError, Scenario};
 
 /// An assembly scenario to cross-validate.
@@ -28,7 +28,7 @@ fn run(
     substeps: usize,
 ) -> Result<Vec<Sample>, HarnessError> {
     let plant_model = &slung_models::System::Assembly(model.clone());
-    let mut plant = build_plant_with(kind, s, model, substeps)?;
+    let mut plant = s.build_plant_with(kind, plant_model, substeps)?;
     let mut controller = s.controller();
     let mut out = Vec::new();
     simulate(
@@ -42,6 +42,11 @@ fn run(
         },
     )?;
     Ok(out)
+}
+
+/// The assembly the engine plant actually simulates.
+fn engine_equivalent(s: &AssemblyScenario) -> slung_models::PayloadAssembly {
+    slung_engine::assembly::engine_equivalent_assembly(&s.model, s.rapier.link_inertia)
 }
 
 impl AssemblySubject<'_> {

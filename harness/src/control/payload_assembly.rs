@@ -5,14 +5,14 @@
 
 use serde::Deserialize;
 use slung_controllers::{
-    AssemblyAttitudeGains, AssemblyLqrScales, AssemblyPrediction, Gain, PayloadAssemblyController,
-    PayloadFreeAxis,
+    AssemblyAttitudeGains, AssemblyLqrScales, AssemblyPrediction, Controller, Gain, Integrated,
+    OpenLoopSchedule, PayloadAssemblyController, PayloadFreeAxis,
 };
 use slung_geometry::Vec3;
 use slung_models::PayloadAssembly;
 use slung_plant::Input;
 
-use super::scenario::{finite, vec3};
+use crate::scenario::values::{finite, vec3};
 
 /// What drives the vehicles of an assembly scenario.
 #[derive(Clone, Debug)]
@@ -233,4 +233,25 @@ pub(crate) fn resolve_controller(
             mixer: c.mixer,
         },
     )))
+}
+
+/// The controller an assembly scenario asks for, at its initial own state: its
+/// constant open-loop inputs, or the Ch. 4 law with the §4.5 diagnostics of
+/// `control.csv` ([`super::instrumented::Instrumented`]).
+pub fn controller_for(scenario: &crate::scenario::AssemblyScenario) -> Box<dyn Controller> {
+    match &scenario.control {
+        AssemblyControl::OpenLoop(u) => Box::new(OpenLoopSchedule::constant(u.clone())),
+        AssemblyControl::PayloadAssembly(c) => {
+            let inner = Integrated::new(c.law.clone());
+            let inner = if c.mixer {
+                inner.with_rotors_of(&scenario.system)
+            } else {
+                inner
+            };
+            Box::new(super::instrumented::Instrumented::new(
+                inner,
+                &scenario.system,
+            ))
+        }
+    }
 }

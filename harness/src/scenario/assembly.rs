@@ -7,72 +7,26 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 use slung_analytic::assembly::AssemblyOptions;
-use slung_geometry::{exp_so3, Mat3, Vec3};
+use slung_geometry::Vec3;
 use slung_models::{PayloadAssembly, System};
 use slung_plant::{AssemblyDisturbance, AssemblyState, Input, LinkState};
 
-use crate::scenario::{
-    check_crossval, check_rapier, scenario_name, time_grid, AnalyticSection, CrossvalOptions,
-    RapierOptions, INITIAL_STATE_TOLERANCE,
+use super::file::{model_path, Drive, ScenarioFile};
+use super::options::{CrossvalOptions, RapierOptions};
+use super::values::{
+    rotation, vec3, ForceAndMoment, MatrixValue, RotationSection, Thrust, INITIAL_STATE_TOLERANCE,
 };
-pub(crate) use crate::scenario::{finite, grid_count};
+use crate::control::payload_assembly::{resolve_controller, AssemblyControl, ControllerSection};
 use crate::HarnessError;
-
-use super::control::{resolve_controller, AssemblyControl, ControllerSection};
 
 // ---------------------------------------------------------------------------------
 // The file as written.
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct File {
-    name: Option<String>,
-    description: Option<String>,
-    duration: f64,
-    control_step: f64,
-    output_step: Option<f64>,
-    model: ModelSection,
-    #[serde(default)]
-    initial: InitialSection,
-    #[serde(default)]
-    disturbance: DisturbanceSection,
-    input: Option<InputSection>,
-    controller: Option<ControllerSection>,
-    #[serde(default)]
-    plant: PlantSection,
-    #[serde(default)]
-    crossval: CrossvalOptions,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
 struct ModelSection {
     /// An assembly URDF, relative to the scenario file.
     file: PathBuf,
-}
-
-/// A rotation as written: `R = [9 numbers]` (row-major; a 3×3 array is accepted too) or
-/// `rotation = { axis = "x", degrees = 30 }`.
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-pub(crate) enum MatrixValue {
-    Flat(Vec<f64>),
-    Rows(Vec<Vec<f64>>),
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct RotationSection {
-    axis: AxisValue,
-    degrees: Option<f64>,
-    radians: Option<f64>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-pub(crate) enum AxisValue {
-    Named(String),
-    Vector([f64; 3]),
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -105,15 +59,7 @@ struct InitialVehicle {
 #[serde(deny_unknown_fields)]
 struct DisturbanceSection {
     #[serde(default)]
-    vehicles: Vec<DisturbanceVehicle>,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DisturbanceVehicle {
-    delta_x: Option<[f64; 3]>,
-    #[serde(rename = "delta_R")]
-    delta_r: Option<[f64; 3]>,
+    vehicles: Vec<ForceAndMoment>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -134,22 +80,6 @@ struct InputVehicle {
 
 fn hover() -> Thrust {
     Thrust::Named("hover".into())
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-enum Thrust {
-    Newtons(f64),
-    Named(String),
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PlantSection {
-    #[serde(default)]
-    analytic: AnalyticSection,
-    #[serde(default)]
-    rapier: RapierOptions,
 }
 
 // ---------------------------------------------------------------------------------
@@ -192,29 +122,17 @@ pub struct AssemblyScenario {
     pub crossval: CrossvalOptions,
 }
 
-impl AssemblyScenario {
-    /// Reads and checks the scenario at `path`.
-    pub fn load(path: &Path) -> Result<Self, HarnessError> {
-        let text = std::fs::read_to_string(path).map_err(|source| HarnessError::Io {
-            path: path.to_path_buf(),
-            what: "cannot read the scenario",
-            source,
-        })?;
-        Self::parse(&text, path)
-    }
+/// An assembly scenario file as written.
+type File =
+    ScenarioFile<ModelSection, InitialSection, DisturbanceSection, InputSection, ControllerSection>;
 
+impl AssemblyScenario {
     /// Parses scenario text; `path` names it in errors and anchors the model path.
     pub fn parse(text: &str, path: &Path) -> Result<Self, HarnessError> {
         let err = |m: String| HarnessError::scenario(path, m);
-        let file: File =
-            toml::from_str(text).map_err(|e| err(e.to_string().trim_end().to_string()))?;
-        let (steps, output_every) =
-            time_grid(file.duration, file.control_step, file.output_step).map_err(&err)?;
+        let (file, header) = File::parse(text, path)?;
 
-        let full = path
-            .parent()
-            .map(|d| d.join(&file.model.file))
-            .unwrap_or_else(|| file.model.file.clone());
+        let full = model_path(path, &file.model.file);
         let model = slung_models::load_assembly_urdf(&full)
             .map_err(|e| err(format!("[model] file: {e}")))?;
         model
@@ -227,157 +145,40 @@ impl AssemblyScenario {
             .map_err(|e| err(format!("[initial] {e}")))?;
         let disturbance = resolve_disturbance(&file.disturbance, &model).map_err(&err)?;
 
-        let control = match (&file.input, &file.controller) {
-            (Some(i), None) => AssemblyControl::OpenLoop(resolve_inputs(i, &model).map_err(&err)?),
-            (None, Some(c)) => resolve_controller(c, &model).map_err(&err)?,
-            (Some(_), Some(_)) => {
-                return Err(err(
-                    "both [input] and [controller]: a scenario is open loop or closed loop, \
-                     not both"
-                        .into(),
-                ))
+        let control = match file
+            .drive("[input] (with [[input.vehicles]])")
+            .map_err(&err)?
+        {
+            Drive::OpenLoop(i) => {
+                AssemblyControl::OpenLoop(resolve_inputs(i, &model).map_err(&err)?)
             }
-            (None, None) => {
-                return Err(err(
-                    "no [input] and no [controller]: an open-loop assembly scenario needs \
-                     [input] (with [[input.vehicles]]), a closed-loop one a [controller] table"
-                        .into(),
-                ))
-            }
+            Drive::ClosedLoop(c) => resolve_controller(c, &model).map_err(&err)?,
         };
 
         let mut analytic = AssemblyOptions::default();
-        file.plant
+        header
             .analytic
             .apply(&mut analytic.substeps, &mut analytic.solver)
             .map_err(&err)?;
-        let rapier = file.plant.rapier;
-        check_rapier(&rapier).map_err(&err)?;
-        check_crossval(&file.crossval).map_err(&err)?;
 
-        let name = scenario_name(file.name.as_deref(), path);
         Ok(Self {
             path: path.to_path_buf(),
-            name,
-            description: file.description.unwrap_or_default(),
+            name: header.name,
+            description: header.description,
             system: System::Assembly(model.clone()),
             model,
             model_source: full.display().to_string(),
             initial,
             disturbance,
             control,
-            duration: file.duration,
-            control_step: file.control_step,
-            steps,
-            output_every,
+            duration: header.duration,
+            control_step: header.control_step,
+            steps: header.steps,
+            output_every: header.output_every,
             analytic,
-            rapier,
-            crossval: file.crossval,
+            rapier: header.rapier,
+            crossval: header.crossval,
         })
-    }
-
-    /// The output step, s.
-    pub fn output_step(&self) -> f64 {
-        self.control_step * self.output_every as f64
-    }
-
-    /// The same scenario run for `duration` s instead (same grid); `None` unless it is a
-    /// whole number of control steps.
-    pub fn with_duration(&self, duration: f64) -> Option<Self> {
-        let steps = grid_count(duration, self.control_step)?;
-        let mut s = self.clone();
-        s.duration = duration;
-        s.steps = steps;
-        Some(s)
-    }
-}
-
-pub(crate) fn vec3(key: &str, v: Option<[f64; 3]>) -> Result<Vec3, String> {
-    let v = v.unwrap_or([0.0; 3]);
-    for (i, c) in v.iter().enumerate() {
-        finite(&format!("{key}[{i}]"), *c)?;
-    }
-    Ok(Vec3::new(v[0], v[1], v[2]))
-}
-
-/// A rotation from `R` or `rotation` under `key` (identity when neither is given).
-pub(crate) fn rotation(
-    key: &str,
-    r: &Option<MatrixValue>,
-    rot: &Option<RotationSection>,
-) -> Result<Mat3, String> {
-    match (r, rot) {
-        (Some(_), Some(_)) => Err(format!("[{key}] gives both R and rotation; use one")),
-        (None, None) => Ok(Mat3::identity()),
-        (Some(m), None) => {
-            let flat: Vec<f64> = match m {
-                MatrixValue::Flat(v) => v.clone(),
-                MatrixValue::Rows(rows) => {
-                    if rows.len() != 3 || rows.iter().any(|r| r.len() != 3) {
-                        return Err(format!(
-                            "{key}.R must be 9 numbers (row-major) or 3 rows of 3"
-                        ));
-                    }
-                    rows.iter().flatten().copied().collect()
-                }
-            };
-            if flat.len() != 9 {
-                return Err(format!(
-                    "{key}.R must be 9 numbers (row-major), got {}",
-                    flat.len()
-                ));
-            }
-            for (k, v) in flat.iter().enumerate() {
-                finite(&format!("{key}.R[{k}]"), *v)?;
-            }
-            let m = Mat3::from_row_slice(&flat);
-            let e = slung_geometry::orthogonality_error(&m);
-            if e > INITIAL_STATE_TOLERANCE || m.determinant() < 0.0 {
-                return Err(format!(
-                    "{key}.R is not a rotation (‖RᵀR − I‖ = {e:.3e}, det = {:.6})",
-                    m.determinant()
-                ));
-            }
-            Ok(m)
-        }
-        (None, Some(s)) => {
-            let axis = match &s.axis {
-                AxisValue::Named(n) => match n.as_str() {
-                    "x" => Vec3::x(),
-                    "y" => Vec3::y(),
-                    "z" => Vec3::z(),
-                    other => {
-                        return Err(format!(
-                            "{key}.rotation.axis = \"{other}\": expected \"x\", \"y\", \"z\" or \
-                             a vector [a, b, c]"
-                        ))
-                    }
-                },
-                AxisValue::Vector(v) => {
-                    let a = vec3(&format!("{key}.rotation.axis"), Some(*v))?;
-                    if a.norm() < 1e-12 {
-                        return Err(format!("{key}.rotation.axis must not be zero"));
-                    }
-                    a.normalize()
-                }
-            };
-            let angle = match (s.degrees, s.radians) {
-                (Some(d), None) => {
-                    finite(&format!("{key}.rotation.degrees"), d)?;
-                    d.to_radians()
-                }
-                (None, Some(r)) => {
-                    finite(&format!("{key}.rotation.radians"), r)?;
-                    r
-                }
-                _ => {
-                    return Err(format!(
-                        "{key}.rotation needs exactly one of degrees and radians"
-                    ))
-                }
-            };
-            Ok(exp_so3(&(axis * angle)))
-        }
     }
 }
 
@@ -463,14 +264,9 @@ fn resolve_disturbance(
     }
     let mut d = AssemblyDisturbance::default();
     for (i, v) in s.vehicles.iter().enumerate() {
-        d.vehicle_force.push(vec3(
-            &format!("disturbance.vehicles[{i}].delta_x"),
-            v.delta_x,
-        )?);
-        d.vehicle_moment.push(vec3(
-            &format!("disturbance.vehicles[{i}].delta_R"),
-            v.delta_r,
-        )?);
+        let (force, moment) = v.resolve(&format!("disturbance.vehicles[{i}]"))?;
+        d.vehicle_force.push(force);
+        d.vehicle_moment.push(moment);
     }
     Ok(d)
 }
@@ -500,18 +296,7 @@ fn resolve_inputs(s: &InputSection, model: &PayloadAssembly) -> Result<Vec<Input
         .enumerate()
         .map(|(i, v)| {
             let key = format!("input.vehicles[{i}]");
-            let f = match &v.f {
-                Thrust::Newtons(f) => {
-                    finite(&format!("{key}.f"), *f)?;
-                    *f
-                }
-                Thrust::Named(h) if h == "hover" => hover.clone()?[i],
-                Thrust::Named(h) => {
-                    return Err(format!(
-                        "{key}.f = \"{h}\": expected a number (N) or \"hover\""
-                    ))
-                }
-            };
+            let f = v.f.resolve(&format!("{key}.f"), || Ok(hover.clone()?[i]))?;
             Ok(Input {
                 f,
                 moment: vec3(&format!("{key}.M"), Some(v.moment))?,
