@@ -26,12 +26,30 @@ pub enum HarnessError {
     /// A controller failure.
     #[error("{0}")]
     Control(#[from] slung_controllers::ControlError),
+    /// A run stopped by SIGINT or SIGTERM (`crate::interrupt`).
+    #[error("interrupted by {}{}", crate::interrupt::signal_name(*signal),
+        t.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
+    Interrupted {
+        /// The signal number.
+        signal: i32,
+        /// Simulated time reached, s, when one run was stopped.
+        t: Option<f64>,
+    },
     /// Anything else, said plainly.
     #[error("{0}")]
     Other(String),
 }
 
 impl HarnessError {
+    /// The process exit status for this error: 128 + the signal number for an
+    /// interrupted run (130 for SIGINT, 143 for SIGTERM), 2 for every other error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            HarnessError::Interrupted { signal, .. } => (128 + signal).clamp(0, 255) as u8,
+            _ => 2,
+        }
+    }
+
     /// A scenario error for `path`.
     pub fn scenario(path: &std::path::Path, message: impl Into<String>) -> Self {
         Self::Scenario {

@@ -7,6 +7,8 @@ pub mod cli;
 pub mod control;
 pub mod crossval;
 pub mod error;
+pub mod interrupt;
+pub mod output_budget;
 pub mod plants;
 pub mod plot;
 pub mod recorded_run;

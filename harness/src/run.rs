@@ -100,9 +100,12 @@ pub fn simulate(
         Ok(())
     };
     for k in 0..grid.steps {
-        plant.read_state(&mut state);
         // Time on the grid exactly, whatever the plant accumulated.
         let t = k as f64 * dt;
+        if let Some(signal) = crate::interrupt::pending() {
+            return Err(HarnessError::Interrupted { signal, t: Some(t) });
+        }
+        plant.read_state(&mut state);
         state.set_t(t);
         check(&state)?;
         controller.step(&state, dt, &mut inputs)?;

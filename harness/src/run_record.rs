@@ -205,19 +205,27 @@ pub fn record(s: &dyn Scenario, plant: &str, outcome: &RunOutcome, rows: usize) 
     })
 }
 
-/// Writes `value` to `path` through a temporary file and a rename.
+/// Writes `value` to `path` through a temporary file and a rename; on any error the
+/// temporary is removed and an earlier file at `path` is untouched.
 pub fn write_json_atomic(path: &Path, value: &Value) -> Result<(), HarnessError> {
     let tmp = path.with_extension("json.partial");
     let text = serde_json::to_string_pretty(value)
         .map_err(|e| HarnessError::Other(format!("{}: {e}", path.display())))?;
-    std::fs::write(&tmp, text + "\n").map_err(|source| HarnessError::Io {
-        path: tmp.clone(),
-        what: "cannot write",
-        source,
-    })?;
-    std::fs::rename(&tmp, path).map_err(|source| HarnessError::Io {
-        path: path.to_path_buf(),
-        what: "cannot move into place",
-        source,
-    })
+    let written = std::fs::write(&tmp, text + "\n")
+        .map_err(|source| HarnessError::Io {
+            path: tmp.clone(),
+            what: "cannot write",
+            source,
+        })
+        .and_then(|_| {
+            std::fs::rename(&tmp, path).map_err(|source| HarnessError::Io {
+                path: path.to_path_buf(),
+                what: "cannot move into place",
+                source,
+            })
+        });
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }

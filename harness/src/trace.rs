@@ -91,7 +91,7 @@ impl TraceWriter {
     /// Starts `path` for `model`, writing the header.
     pub fn create(path: &Path, model: &System) -> Result<Self, HarnessError> {
         Ok(Self {
-            csv: AtomicCsv::create(path, &columns(model), "trace")?,
+            csv: AtomicCsv::create(path, &columns(model))?,
             model: model.clone(),
             buffer: Vec::new(),
         })

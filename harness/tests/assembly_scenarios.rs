@@ -246,6 +246,7 @@ fn slung_run_writes_trace_control_json_and_plots_for_an_assembly() {
         out: out.clone(),
         quiet: true,
         plots: true,
+        max_output: slung_harness::output_budget::OutputLimit::None,
     })
     .unwrap();
     let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();

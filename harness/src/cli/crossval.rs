@@ -133,7 +133,11 @@ pub fn crossval_file(
     horizon: Option<f64>,
     out: &Path,
 ) -> Result<(Study, PathBuf), HarnessError> {
-    let in_file = |e: HarnessError| HarnessError::Other(format!("{}: {e}", path.display()));
+    let in_file = |e: HarnessError| match e {
+        // An interruption stays one, so that the process exits 130 / 143.
+        e @ HarnessError::Interrupted { .. } => e,
+        e => HarnessError::Other(format!("{}: {e}", path.display())),
+    };
     let study = match scenario_kind(path)? {
         ScenarioKind::Vehicle => {
             let full = VehicleScenario::load(path)?;
@@ -296,7 +300,8 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
         ));
     }
     if files.len() == 1 {
-        let (study, report) = crossval_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)?;
+        let (study, report) = crossval_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)
+            .map_err(crate::interrupt::or_interrupted)?;
         print!("{}", describe(&study, &report));
         return Ok(study.pass);
     }
@@ -320,6 +325,15 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
             .collect()
     });
     let wall = start.elapsed().as_secs_f64();
+    if let Some(signal) = crate::interrupt::pending() {
+        let done = results.iter().filter(|(_, r, _)| r.is_ok()).count();
+        eprintln!(
+            "interrupted: {done} of {} scenarios finished, their reports are kept under {}",
+            results.len(),
+            a.out.display()
+        );
+        return Err(HarnessError::Interrupted { signal, t: None });
+    }
     let mut summary = String::from(
         "# Cross-validation summary\n\n| scenario | verdict | horizon (s) | wall time (s) | report |\n|---|---|---|---|---|\n",
     );

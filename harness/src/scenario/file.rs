@@ -151,6 +151,11 @@ fn scenario_name(given: Option<&str>, path: &Path) -> String {
     })
 }
 
+/// The most control steps a scenario may have: beyond this a run is a mistake (at a
+/// microsecond a step it would take hours) and step counts near usize or f64 precision
+/// limits stop being exact.
+pub const MAX_STEPS: f64 = 1e10;
+
 /// The time grid of a scenario: the number of control steps in `duration` and of
 /// control steps per output sample, or what is wrong, naming the key.
 fn time_grid(
@@ -165,6 +170,14 @@ fn time_grid(
     }
     if control_step <= 0.0 {
         return Err(format!("control_step must be positive, got {control_step}"));
+    }
+    let ratio = duration / control_step;
+    if ratio > MAX_STEPS {
+        return Err(format!(
+            "duration {duration} s at control_step {control_step} s is {ratio:.3e} control \
+             steps, more than the {MAX_STEPS:e} slung runs; give a shorter duration or a \
+             longer control_step"
+        ));
     }
     let steps = grid_count(duration, control_step).ok_or_else(|| {
         format!("duration {duration} s is not a whole number of control steps of {control_step} s")
