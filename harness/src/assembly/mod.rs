@@ -18,7 +18,6 @@ pub mod control;
 pub mod gains;
 pub mod instrumented;
 pub mod plant;
-pub mod plot;
 pub mod record;
 pub mod scenario;
 pub mod summary;

@@ -70,11 +70,36 @@ impl Series {
 
 impl Panel {
     /// A panel with `series`, dropping those with nothing to draw.
-    pub fn new(title: impl Into<String>, y_label: impl Into<String>, series: Vec<Series>) -> Self {
+    pub fn new(
+        title: impl Into<String>,
+        y_label: impl Into<String>,
+        series: impl IntoIterator<Item = Series>,
+    ) -> Self {
         Self {
             title: title.into(),
             y_label: y_label.into(),
             series: series.into_iter().filter(|s| !s.is_empty()).collect(),
         }
+    }
+}
+
+impl Figure {
+    /// A figure of the `panels` that have something to draw, or none when no panel has:
+    /// a run without a figure's columns (an open loop has no `control.csv`) has no file
+    /// for it rather than empty axes.
+    pub fn new(
+        file: impl Into<String>,
+        title: impl Into<String>,
+        panels: impl IntoIterator<Item = Panel>,
+    ) -> Option<Self> {
+        let panels: Vec<Panel> = panels
+            .into_iter()
+            .filter(|p| !p.series.is_empty())
+            .collect();
+        (!panels.is_empty()).then(|| Self {
+            file: file.into(),
+            title: title.into(),
+            panels,
+        })
     }
 }

@@ -1,17 +1,42 @@
 //! SVG plots of a run directory (`slung plot DIR`, `slung run … --plots`): the panels of
 //! the thesis figures drawn from `trace.csv` and, for a closed loop, `control.csv`.
 //!
-//! [`figure`] says what is drawn, [`panels`] which figures a run has, [`render`] draws
-//! them with plotters.
+//! [`figures`] is the one entry from a run's traces to its figures, whichever kind of
+//! system was run: [`vehicle_panels`] has the panels of Chs. 2–3 and 5 (one quadrotor with
+//! its cable), [`assembly_panels`] those of §4.5 (n quadrotors carrying a payload), both
+//! reading the run's columns through one `columns` module. [`figure`] says what is
+//! drawn, [`render`] draws it with plotters.
 
+pub mod assembly_panels;
+mod columns;
 pub mod figure;
-pub mod panels;
 pub mod render;
+pub mod vehicle_panels;
 
 use std::path::{Path, PathBuf};
 
 use crate::trace_read::Trace;
 use crate::HarnessError;
+use figure::Figure;
+
+/// True when `trace` is an assembly trace (thesis Ch. 4): more than one vehicle input
+/// column `*.f`, or one together with a payload body that has no input. A vehicle trace
+/// has one rigid body, the quadrotor, and its input.
+pub fn is_assembly_trace(trace: &Trace) -> bool {
+    let inputs = columns::bodies(trace, ".f").count();
+    let bodies = columns::bodies(trace, ".R11").count();
+    inputs >= 1 && bodies > inputs
+}
+
+/// Every figure the columns of `trace` (and `control`, when given) allow: the §4.5
+/// panels for an assembly trace, those of Chs. 2–3 and 5 for a vehicle trace.
+pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
+    if is_assembly_trace(trace) {
+        assembly_panels::figures(trace, control)
+    } else {
+        vehicle_panels::figures(trace, control)
+    }
+}
 
 /// Reads `dir/trace.csv` (and `dir/control.csv` when present) and writes every figure to
 /// `out` (default `dir/plots`). Returns the files written.
@@ -53,13 +78,7 @@ pub fn plot_dir(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, HarnessE
         source,
     })?;
     let mut written = Vec::new();
-    // An assembly trace (thesis Ch. 4) gets the §4.5 panels.
-    let figures = if crate::assembly::plot::is_assembly_trace(&trace) {
-        crate::assembly::plot::figures(&trace, control.as_ref())
-    } else {
-        panels::figures(&trace, control.as_ref())
-    };
-    for fig in figures {
+    for fig in figures(&trace, control.as_ref()) {
         let path = out.join(&fig.file);
         render::render(&fig, &path)
             .map_err(|e| HarnessError::Other(format!("{}: cannot draw: {e}", path.display())))?;
