@@ -5,8 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use slung_harness::assembly::gains::check_assembly_gains;
 use slung_harness::assembly::{build_plant, scenario_kind, AssemblyScenario, ScenarioKind};
+use slung_harness::control::assembly_gain_check::check_assembly_gains;
 use slung_harness::plants::PlantKind;
 use slung_harness::recorded_run::run_recorded;
 use slung_harness::run::simulate;

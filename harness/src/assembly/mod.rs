@@ -15,7 +15,6 @@
 //! model file, so that every command can dispatch.
 
 pub mod control;
-pub mod gains;
 pub mod instrumented;
 pub mod plant;
 pub mod record;

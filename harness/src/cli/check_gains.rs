@@ -1,15 +1,14 @@
 //! `slung check-gains SCENARIO`: the stability conditions of the scenario's controller
 //! (Props. 2.2 and 2.3 for a geometric controller, the eigenvalues of 𝔸 for the
-//! flexible-cable controller), each with its numbers. Exit 0 when all hold, 1 otherwise.
+//! flexible-cable controller (Prop. 3.2) and the payload-assembly controller (Prop. 4.2)),
+//! each with its numbers, from `control::gain_check::check_gains` whichever kind the
+//! scenario is. Exit 0 when all hold, 1 otherwise.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::assembly::gains::check_assembly_gains;
-use crate::assembly::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::control::gain_check::{check_gains, DomainOverrides};
-use crate::scenario::VehicleScenario;
 use crate::HarnessError;
 
 /// Arguments of `slung check-gains`.
@@ -30,23 +29,8 @@ pub struct CheckGainsArgs {
 
 /// Runs it; true when every condition holds.
 pub fn execute(a: CheckGainsArgs) -> Result<bool, HarnessError> {
-    if scenario_kind(&a.scenario)? == ScenarioKind::Assembly {
-        // The Ch. 4 conditions are those of the linearised loop: no domain constants.
-        if a.psi1.is_some() || a.psi2.is_some() || a.ex_max.is_some() {
-            return Err(HarnessError::Other(
-                "--psi1, --psi2 and --ex-max are for the Ch. 2 geometric controller; an \
-                 assembly scenario's check has no domain constants"
-                    .into(),
-            ));
-        }
-        let s = AssemblyScenario::load(&a.scenario)?;
-        let report = check_assembly_gains(&s)?;
-        println!("{report}");
-        return Ok(report.all_hold());
-    }
-    let scenario = VehicleScenario::load(&a.scenario)?;
     let report = check_gains(
-        &scenario,
+        &a.scenario,
         &DomainOverrides {
             psi1: a.psi1,
             psi2: a.psi2,

@@ -8,8 +8,12 @@
 //! * [`geometric`], [`cable`]: the two kinds resolved into laws;
 //! * [`instrumented`]: the controller a run steps, recording its diagnostics;
 //!   [`control_trace`]: `control.csv`;
-//! * [`gain_check`]: Props. 2.2, 2.3 and the eigenvalues of 𝔸 as a report.
+//! * [`gain_check`]: `slung check-gains` of either kind of scenario as a report, with
+//!   [`vehicle_gain_check`] (Props. 2.2, 2.3 and the eigenvalues of 𝔸 of Prop. 3.2) and
+//!   [`assembly_gain_check`] (the eigenvalues of 𝔸 of Prop. 4.2, per-vehicle attitude
+//!   loops).
 
+pub mod assembly_gain_check;
 pub mod cable;
 pub mod checks;
 pub mod control_trace;
@@ -20,6 +24,7 @@ pub mod geometric;
 pub mod instrumented;
 pub mod reference_spec;
 pub mod references;
+pub mod vehicle_gain_check;
 
 use slung_controllers::{Controller, OpenLoopSchedule, RotorMixer};
 use slung_models::VehicleModel;

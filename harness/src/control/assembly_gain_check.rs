@@ -3,62 +3,17 @@
 //! must have Re λ < 0), the PBH controllability report of (A, B_u), with the integral
 //! term the decay rate of the augmented loop and the proof's condition ‖Δ‖_∞ < k_zσ, and
 //! the Routh–Hurwitz condition of the linearised attitude loop of each vehicle.
+//!
+//! The report and the conditions shared with Ch. 3 are in [`gain_check`](super::gain_check).
 
-use nalgebra::Complex;
-use slung_controllers::stability::Condition;
 use slung_controllers::{closed_loop_eigenvalues, controllability, PayloadFreeAxis};
 
-use super::control::AssemblyControl;
-use super::scenario::AssemblyScenario;
-use crate::control::gain_check::{GainReport, ReportSection};
+use super::gain_check::{
+    closed_loop_spectrum, condition, disturbance_condition, eigenvalue_conditions, AttitudeLoop,
+    GainReport, ReportSection,
+};
+use crate::assembly::{AssemblyControl, AssemblyScenario};
 use crate::HarnessError;
-
-fn condition(name: impl Into<String>, value: f64, relation: &'static str, bound: f64) -> Condition {
-    let holds = if relation == "<" {
-        value < bound
-    } else {
-        value > bound
-    };
-    Condition {
-        name: name.into(),
-        value,
-        relation,
-        bound,
-        holds,
-    }
-}
-
-/// One condition per eigenvalue (a conjugate pair once), repeated ones counted.
-fn eigen_conditions(ev: &[Complex<f64>]) -> Vec<Condition> {
-    let mut groups: Vec<(Complex<f64>, usize)> = Vec::new();
-    for l in ev.iter().filter(|l| l.im >= -1e-9) {
-        match groups.last_mut() {
-            Some((p, m))
-                if (p.re - l.re).abs() <= 1e-7 * (1.0 + l.re.abs())
-                    && (p.im - l.im).abs() <= 1e-7 * (1.0 + l.im.abs()) =>
-            {
-                *m += 1
-            }
-            _ => groups.push((*l, 1)),
-        }
-    }
-    groups
-        .into_iter()
-        .map(|(l, m)| {
-            let times = if m > 1 {
-                format!(" (×{m})")
-            } else {
-                String::new()
-            };
-            let name = if l.im.abs() <= 1e-9 {
-                format!("Re λ, λ = {:.6}{times}", l.re)
-            } else {
-                format!("Re λ, λ = {:.6} ± {:.6}i{times}", l.re, l.im)
-            };
-            condition(name, l.re, "<", 0.0)
-        })
-        .collect()
-}
 
 /// The report for the controller of `s`.
 pub fn check_assembly_gains(s: &AssemblyScenario) -> Result<GainReport, HarnessError> {
@@ -70,19 +25,11 @@ pub fn check_assembly_gains(s: &AssemblyScenario) -> Result<GainReport, HarnessE
     };
     let law = &c.law;
     let lin = &law.lin;
-    // All eigenvalues, whether or not the loop is Hurwitz (the library form refuses a
-    // loop that is not, naming the rightmost eigenvalue).
-    let mut ev: Vec<Complex<f64>> = law
-        .gains
-        .closed_loop(lin)
-        .complex_eigenvalues()
-        .iter()
-        .copied()
-        .collect();
-    ev.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
-    let verdict = match closed_loop_eigenvalues(lin, &law.gains) {
-        Ok(_) => "Hurwitz".to_string(),
-        Err(e) => e,
+    // All eigenvalues, whether or not the loop is Hurwitz: the library form refuses a
+    // loop that is not, naming the rightmost eigenvalue (the verdict).
+    let (ev, verdict) = match closed_loop_eigenvalues(lin, &law.gains) {
+        Ok(ev) => (ev, "Hurwitz".to_string()),
+        Err(e) => (closed_loop_spectrum(&law.gains.closed_loop(lin)), e),
     };
     let mut sections = vec![ReportSection {
         title: format!(
@@ -125,7 +72,7 @@ pub fn check_assembly_gains(s: &AssemblyScenario) -> Result<GainReport, HarnessE
                 }
             ),
         ],
-        conditions: eigen_conditions(&ev),
+        conditions: eigenvalue_conditions(&ev),
     }];
 
     let mut notes = Vec::new();
@@ -168,7 +115,7 @@ pub fn check_assembly_gains(s: &AssemblyScenario) -> Result<GainReport, HarnessE
                 i.k_z, i.sigma
             )],
             conditions: vec![
-                condition("δ = ‖Δ_x‖_∞ < k_z σ", delta, "<", i.k_z * i.sigma),
+                disturbance_condition(delta, i.k_z, i.sigma),
                 condition(
                     "decay rate of the linearised loop with the integral, 1/s",
                     rate,
@@ -183,29 +130,15 @@ pub fn check_assembly_gains(s: &AssemblyScenario) -> Result<GainReport, HarnessE
     let mut conds = Vec::new();
     for (v, j) in law.inertia.iter().enumerate() {
         let e = j.symmetric_eigenvalues();
-        for (which, jj) in [("smallest", e.min()), ("largest", e.max())] {
-            let (kr, kw) = (at.k_r.max(), at.k_omega.max());
-            if at.k_i > 0.0 {
-                conds.push(condition(
-                    format!(
-                        "vehicle {}: k_Ω(k_R + k_I) > J k_I c₂, {which} J = {jj:.4e}",
-                        v + 1
-                    ),
-                    kw * (kr + at.k_i),
-                    ">",
-                    jj * at.k_i * at.c2,
-                ));
-            } else {
-                conds.push(condition(
-                    format!(
-                        "vehicle {}: k_R k_Ω > 0 (no k_I), {which} J = {jj:.4e}",
-                        v + 1
-                    ),
-                    kr * kw,
-                    ">",
-                    0.0,
-                ));
-            }
+        for (which, j) in [("smallest", e.min()), ("largest", e.max())] {
+            let attitude = AttitudeLoop {
+                j,
+                k_r: at.k_r.max(),
+                k_omega: at.k_omega.max(),
+                k_i: at.k_i,
+                c2: at.c2,
+            };
+            conds.push(attitude.routh_condition(&format!("vehicle {}: ", v + 1), which, ""));
         }
     }
     sections.push(ReportSection {
