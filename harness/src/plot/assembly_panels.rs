@@ -1,21 +1,31 @@
 //! The panels of thesis Figs. 4.3 and 4.5 (§4.5) of an assembly run: payload
 //! position x₀ vs x₀d and velocity, Ω₀, Ψ₀, Ψᵢ, ‖e_Ωᵢ‖, fᵢ, and e_q, e_ω of the links.
 
-use super::columns::{bodies, Columns};
+use super::columns::{bodies, first_rigid_body, Columns};
 use super::figure::{Figure, Panel, Series, Stroke};
 use crate::trace_read::Trace;
 
 /// Every figure the columns of `trace` (and `control`, when given) allow.
 pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
     // The payload is the first rigid body; vehicles are the bodies with an input.
-    let payload = bodies(trace, ".R11")
-        .next()
-        .unwrap_or_else(|| "payload".into());
+    let payload = first_rigid_body(trace, "payload");
     let vehicles: Vec<String> = bodies(trace, ".f").collect();
     let c = Columns::new(trace, control);
     let axes = ["x", "y", "z"];
     let v = ["vx", "vy", "vz"];
     let w = ["Wx", "Wy", "Wz"];
+    // The components k = 1, 2, 3 of a vector of the payload, columns `payload.{columns[k]}`.
+    let payload_components = |label: &str, columns: [&str; 3]| -> Vec<Series> {
+        (0..3)
+            .filter_map(|k| {
+                c.actual(
+                    format!("{label}{}", k + 1),
+                    &format!("{payload}.{}", columns[k]),
+                    k,
+                )
+            })
+            .collect()
+    };
     // ‖e_Ωᵢ‖ of each vehicle, from the three components in control.csv.
     let e_omega = (1..=vehicles.len()).filter_map(|i| {
         let (a, b, e) = (
@@ -59,24 +69,12 @@ pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
         Figure::new(
             "payload_v.svg",
             "Payload velocity v₀",
-            [Panel::new(
-                "v₀",
-                "m/s",
-                (0..3).filter_map(|k| {
-                    c.actual(format!("v₀{}", k + 1), &format!("{payload}.{}", v[k]), k)
-                }),
-            )],
+            [Panel::new("v₀", "m/s", payload_components("v₀", v))],
         ),
         Figure::new(
             "payload_Omega.svg",
             "Payload angular velocity Ω₀ (body frame)",
-            [Panel::new(
-                "Ω₀",
-                "rad/s",
-                (0..3).filter_map(|k| {
-                    c.actual(format!("Ω₀{}", k + 1), &format!("{payload}.{}", w[k]), k)
-                }),
-            )],
+            [Panel::new("Ω₀", "rad/s", payload_components("Ω₀", w))],
         ),
         Figure::new(
             "psi0.svg",

@@ -32,6 +32,14 @@ pub(super) fn bodies<'a>(trace: &'a Trace, suffix: &'a str) -> impl Iterator<Ite
         .filter_map(move |c| c.strip_suffix(suffix).map(str::to_string))
 }
 
+/// The first rigid body of `trace` (its first `.R11` column): the quadrotor of a vehicle
+/// trace, the payload of an assembly trace; `otherwise` when it has none.
+pub(super) fn first_rigid_body(trace: &Trace, otherwise: &str) -> String {
+    bodies(trace, ".R11")
+        .next()
+        .unwrap_or_else(|| otherwise.into())
+}
+
 impl<'a> Columns<'a> {
     pub fn new(trace: &'a Trace, control: Option<&'a Trace>) -> Self {
         Self {

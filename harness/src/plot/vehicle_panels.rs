@@ -4,62 +4,67 @@
 //! estimates / integrals, and the input. Figures whose columns are absent (an open-loop
 //! run has no control.csv) are left out.
 
-use super::columns::{bodies, Columns};
+use super::columns::{bodies, first_rigid_body, Columns};
 use super::figure::{Figure, Panel, Series, Stroke};
 use crate::trace_read::Trace;
 
 const AXES: [&str; 3] = ["1", "2", "3"];
 
+/// A figure of one panel, captioned by the figure's title.
+fn single(
+    file: &str,
+    title: &str,
+    y_label: &str,
+    series: impl IntoIterator<Item = Series>,
+) -> Option<Figure> {
+    Figure::new(file, title, [Panel::new(title, y_label, series)])
+}
+
 /// Every figure the columns of `trace` (and `control`, when given) allow.
 pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
-    let q = bodies(trace, ".R11")
-        .next()
-        .unwrap_or_else(|| "quadrotor".into());
+    let q = first_rigid_body(trace, "quadrotor");
     let links: Vec<String> = bodies(trace, ".qx").collect();
     let c = Columns::new(trace, control);
     let mut out = Vec::new();
-    let single = |file: &str, title: &str, y: &str, series: Vec<Option<Series>>| {
-        Figure::new(
-            file,
-            title,
-            [Panel::new(title, y, series.into_iter().flatten())],
+    // The components k = 1, 2, 3 of a vector of control.csv, columns `{name}k`.
+    let components = |label: &str, name: &str| -> Vec<Series> {
+        (0..3)
+            .filter_map(|k| {
+                c.controller(
+                    format!("{label}{}", AXES[k]),
+                    &format!("{name}{}", AXES[k]),
+                    Stroke::Solid,
+                    k,
+                )
+            })
+            .collect()
+    };
+    // Component k of a desired value of control.csv, dashed over the actual one.
+    let desired = |label: &str, name: &str, k: usize| {
+        c.controller(
+            format!("{label}{}", AXES[k]),
+            &format!("{name}{}", AXES[k]),
+            Stroke::Dashed,
+            5,
         )
     };
     out.push(single(
         "psi.svg",
         "Attitude error function Ψ",
         "Ψ",
-        vec![c.controller("Ψ", "Psi", Stroke::Solid, 2)],
+        c.controller("Ψ", "Psi", Stroke::Solid, 2),
     ));
     out.push(single(
         "e_R.svg",
         "Attitude error e_R",
         "e_R (rad)",
-        (0..3)
-            .map(|k| {
-                c.controller(
-                    format!("e_R{}", AXES[k]),
-                    &format!("eR{}", AXES[k]),
-                    Stroke::Solid,
-                    k,
-                )
-            })
-            .collect(),
+        components("e_R", "eR"),
     ));
     out.push(single(
         "e_Omega.svg",
         "Angular velocity error e_Ω",
         "e_Ω (rad/s)",
-        (0..3)
-            .map(|k| {
-                c.controller(
-                    format!("e_Ω{}", AXES[k]),
-                    &format!("eW{}", AXES[k]),
-                    Stroke::Solid,
-                    k,
-                )
-            })
-            .collect(),
+        components("e_Ω", "eW"),
     ));
     let w = ["Wx", "Wy", "Wz"];
     out.push(Figure::new(
@@ -71,12 +76,7 @@ pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
                 "rad/s",
                 vec![
                     c.actual(format!("Ω{}", AXES[k]), &format!("{q}.{}", w[k]), k),
-                    c.controller(
-                        format!("Ω_d{}", AXES[k]),
-                        &format!("Wc{}", AXES[k]),
-                        Stroke::Dashed,
-                        5,
-                    ),
+                    desired("Ω_d", "Wc", k),
                 ]
                 .into_iter()
                 .flatten(),
@@ -91,12 +91,7 @@ pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
         (0..3).map(|k| {
             let mut s = vec![
                 c.actual(format!("x{}", AXES[k]), &format!("{q}.{}", xyz[k]), 0),
-                c.controller(
-                    format!("x_d{}", AXES[k]),
-                    &format!("xd{}", AXES[k]),
-                    Stroke::Dashed,
-                    5,
-                ),
+                desired("x_d", "xd", k),
             ];
             if let Some(p) = &payload {
                 s.push(c.actual(format!("{p} {}", xyz[k]), &format!("{p}.{}", xyz[k]), 2));
@@ -114,12 +109,7 @@ pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
                 "m/s",
                 vec![
                     c.actual(format!("v{}", AXES[k]), &format!("{q}.{}", v[k]), 0),
-                    c.controller(
-                        format!("ẋ_d{}", AXES[k]),
-                        &format!("vd{}", AXES[k]),
-                        Stroke::Dashed,
-                        5,
-                    ),
+                    desired("ẋ_d", "vd", k),
                 ]
                 .into_iter()
                 .flatten(),
@@ -130,24 +120,15 @@ pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
         "rotors.svg",
         "Thrust of each rotor f_i",
         "N",
-        (1..=4)
-            .map(|i| c.controller(format!("f{i}"), &format!("rotor{i}"), Stroke::Solid, i - 1))
-            .collect(),
+        (1..=4).filter_map(|i| {
+            c.controller(format!("f{i}"), &format!("rotor{i}"), Stroke::Solid, i - 1)
+        }),
     ));
     out.push(single(
         "u.svg",
         "Control force u = −f R e₃ (inertial)",
         "N",
-        (0..3)
-            .map(|k| {
-                c.controller(
-                    format!("u{}", AXES[k]),
-                    &format!("u{}", AXES[k]),
-                    Stroke::Solid,
-                    k,
-                )
-            })
-            .collect(),
+        components("u", "u"),
     ));
     out.push(Figure::new(
         "input.svg",
@@ -210,8 +191,7 @@ pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
             "deg",
             defl.iter()
                 .enumerate()
-                .map(|(i, (l, d))| Some(Series::new(l.as_str(), t, d, Stroke::Solid, i)))
-                .collect(),
+                .map(|(i, (l, d))| Series::new(l.as_str(), t, d, Stroke::Solid, i)),
         ));
     }
     out.push(Figure::new(
@@ -231,41 +211,14 @@ pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
             Panel::new(format!("row {i}"), "", s.into_iter().flatten())
         }),
     ));
-    let est = |names: [&str; 3], labels: [&str; 3]| -> Vec<Series> {
-        (0..3)
-            .filter_map(|k| c.controller(labels[k], names[k], Stroke::Solid, k))
-            .collect()
-    };
     out.push(Figure::new(
         "estimates.svg",
         "Controller state: adaptive estimates θ̄_x, θ̄_R or integrals e_𝐱 (δx block), e_I",
         vec![
-            Panel::new(
-                "θ̄_x",
-                "N",
-                est(
-                    ["theta_x1", "theta_x2", "theta_x3"],
-                    ["θ̄_x1", "θ̄_x2", "θ̄_x3"],
-                ),
-            ),
-            Panel::new(
-                "θ̄_R",
-                "N m",
-                est(
-                    ["theta_R1", "theta_R2", "theta_R3"],
-                    ["θ̄_R1", "θ̄_R2", "θ̄_R3"],
-                ),
-            ),
-            Panel::new(
-                "e_𝐱 (δx block)",
-                "",
-                est(["ez1", "ez2", "ez3"], ["e_𝐱1", "e_𝐱2", "e_𝐱3"]),
-            ),
-            Panel::new(
-                "e_I",
-                "",
-                est(["eI1", "eI2", "eI3"], ["e_I1", "e_I2", "e_I3"]),
-            ),
+            Panel::new("θ̄_x", "N", components("θ̄_x", "theta_x")),
+            Panel::new("θ̄_R", "N m", components("θ̄_R", "theta_R")),
+            Panel::new("e_𝐱 (δx block)", "", components("e_𝐱", "ez")),
+            Panel::new("e_I", "", components("e_I", "eI")),
         ],
     ));
     out.into_iter().flatten().collect()
