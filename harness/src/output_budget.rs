@@ -155,9 +155,13 @@ mod tests {
             rows: 100_000,
             columns: 100,
         };
-        let e = check(Path::new("."), std::slice::from_ref(&f), OutputLimit::Bytes(1 << 20))
-            .unwrap_err()
-            .to_string();
+        let e = check(
+            Path::new("."),
+            std::slice::from_ref(&f),
+            OutputLimit::Bytes(1 << 20),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("trace.csv: 100000 rows × 100 columns"), "{e}");
         assert!(e.contains("--max-output"), "{e}");
         check(Path::new("."), &[f], OutputLimit::Bytes(u64::MAX / 2)).unwrap();
