@@ -5,6 +5,7 @@
 //! ran but a comparison or check failed (a trace difference, a failed verdict), 2 on any
 //! error (bad input, a diverging simulation, an unwritable file).
 
+pub mod bench;
 pub mod check_gains;
 pub mod check_model;
 pub mod crossval;
@@ -41,6 +42,8 @@ pub enum Command {
     CheckGains(check_gains::CheckGainsArgs),
     /// Write SVG plots of a run directory (trace.csv, control.csv) after the thesis figures.
     Plot(plot::PlotArgs),
+    /// Time scenarios end to end (as `slung run`) beside the plant and controller alone.
+    Bench(bench::BenchArgs),
 }
 
 /// How a command that ran to its end came out.
@@ -72,5 +75,6 @@ pub fn execute(cli: Cli) -> Result<Verdict, crate::HarnessError> {
         Command::Model(a) => model::execute(*a).map(|()| Verdict::Pass),
         Command::CheckGains(a) => check_gains::execute(a).map(Verdict::from),
         Command::Plot(a) => plot::execute(a).map(|()| Verdict::Pass),
+        Command::Bench(a) => bench::execute(a).map(|()| Verdict::Pass),
     }
 }

@@ -38,6 +38,18 @@ pub struct RunArgs {
 
 /// Runs it.
 pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
+    let line = run(&a)?;
+    eprintln!("{line}");
+    plots(&a)
+}
+
+/// Runs it without printing (`slung bench`).
+pub fn execute_quietly(a: RunArgs) -> Result<(), HarnessError> {
+    run(&a).map(|_| ())
+}
+
+/// The run itself; returns the line a finished run prints.
+fn run(a: &RunArgs) -> Result<String, HarnessError> {
     let scenario = crate::load_scenario(&a.scenario)?;
     let scenario = scenario.as_ref();
     create_out(&a.out)?;
@@ -95,7 +107,7 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
     );
     let mut outcome = match outcome {
         Ok(o) => o,
-        Err(e) => return Err(failed_run(&a, scenario, e, trace, control)),
+        Err(e) => return Err(failed_run(a, scenario, e, trace, control)),
     };
     let rows = trace.rows();
     trace.finish()?;
@@ -109,28 +121,11 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
         &a.out.join("run.json"),
         &record(scenario, a.plant.name(), &outcome, rows),
     )?;
-    finish(
-        &a,
-        scenario.name(),
-        (outcome.steps, outcome.wall_seconds, scenario.duration()),
-        &trace_path,
-        closed_loop,
-    )
-}
-
-/// The line a finished run prints, and its plots when asked for. `timing` is (control
-/// steps, wall seconds, simulated seconds).
-fn finish(
-    a: &RunArgs,
-    name: &str,
-    timing: (usize, f64, f64),
-    trace_path: &std::path::Path,
-    closed_loop: bool,
-) -> Result<(), HarnessError> {
-    let (steps, wall, duration) = timing;
+    let (steps, wall, duration) = (outcome.steps, outcome.wall_seconds, scenario.duration());
     let factor = duration / wall.max(1e-12);
-    eprintln!(
-        "{name}: {steps} steps on the {} plant in {wall:.3} s ({}× real time); wrote {}{} and run.json",
+    Ok(format!(
+        "{}: {steps} steps on the {} plant in {wall:.3} s ({}× real time); wrote {}{} and run.json",
+        scenario.name(),
         a.plant.name(),
         if factor >= 10.0 {
             format!("{factor:.0}")
@@ -139,7 +134,11 @@ fn finish(
         },
         trace_path.display(),
         if closed_loop { ", control.csv" } else { "" }
-    );
+    ))
+}
+
+/// The plots of a finished run, when asked for.
+fn plots(a: &RunArgs) -> Result<(), HarnessError> {
     if a.plots {
         let written = crate::plot::plot_dir(&a.out, None)?;
         eprintln!(

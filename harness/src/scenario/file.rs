@@ -3,7 +3,7 @@
 //! `[plant]` and `[crossval]`, and the rule that a scenario is either open loop
 //! (`[input]`) or closed loop (`[controller]`). The kind of system only decides what
 //! `[model]`, `[initial]`, `[disturbance]`, `[input]` and `[controller]` hold: those are
-//! the type parameters of [`ScenarioFile`], read by `vehicle.rs` and `assembly.rs`.
+//! the type parameters of `ScenarioFile`, read by `vehicle.rs` and `assembly.rs`.
 
 use std::path::Path;
 
