@@ -19,7 +19,7 @@ use slung_plant::{PlantError, State};
 
 use crate::boundary::{rotation_to_engine, vector_to_engine};
 use crate::build::Vehicle;
-use crate::mass::LINK_AXIS;
+use crate::link_frame::LINK_AXIS;
 use crate::settings;
 
 /// Puts `vehicle` in `state`. Call once, on a freshly built world (the joint rotations
@@ -37,7 +37,7 @@ pub(crate) fn write(
 
     let root = world
         .bodies
-        .get_mut(vehicle.root)
+        .get_mut(vehicle.root.handle)
         .ok_or_else(|| missing(vehicle))?;
     root.set_position(pose, false);
     // The velocity of a plain body (bare quadrotor); a multibody's comes from its
@@ -54,7 +54,7 @@ pub(crate) fn write(
         ..
     } = world;
     let index = multibody_joints
-        .rigid_body_link(vehicle.root)
+        .rigid_body_link(vehicle.root.handle)
         .map(|l| l.multibody)
         .ok_or_else(|| missing(vehicle))?;
     let mb = multibody_joints
@@ -102,7 +102,7 @@ pub(crate) fn write(
 fn missing(vehicle: &Vehicle) -> PlantError {
     PlantError::Unsupported(format!(
         "{}: its body or multibody is missing from the rapier world",
-        vehicle.root_name
+        vehicle.root.name
     ))
 }
 

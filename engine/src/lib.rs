@@ -12,8 +12,12 @@
 //! - `options`: the plant's options ([`EngineOptions`]);
 //! - `boundary`: thesis (nalgebra, e₃ down) ↔ rapier (glam, z up);
 //! - `settings`: every rapier default that had to change, and why;
-//! - `mass`: mass properties of the quadrotor and of each link;
-//! - `build`: the multibody tree from a [`VehicleModel`](slung_models::VehicleModel);
+//! - `mass`: mass properties of the quadrotor, the payload and each link, and the
+//!   models the engine therefore simulates;
+//! - `link_frame`: a cable link's own frame, whichever end the tree grows from;
+//! - `tree`: the one multibody tree and the steps that build it (bodies, spherical
+//!   joints, a cable hung link by link, multibody indices);
+//! - `build`: the tree of a [`VehicleModel`](slung_models::VehicleModel);
 //! - `initial_state`: a thesis-frame [`State`](slung_plant::State) written into the
 //!   joint coordinates;
 //! - `readback`: the engine's configuration read back as a thesis-frame state;
@@ -30,11 +34,13 @@ mod boundary;
 mod build;
 mod forcing;
 mod initial_state;
+mod link_frame;
 mod mass;
 mod options;
 mod plant;
 mod readback;
 mod settings;
+mod tree;
 
 pub use assembly::{engine_equivalent_assembly, RapierAssemblyPlant};
 pub use mass::engine_equivalent_model;

@@ -1,33 +1,31 @@
-//! Mass properties of the engine bodies, from the model.
+//! Mass properties of the engine bodies, from the model, and the model the engine
+//! therefore simulates.
 //!
-//! Body frames (rapier, z up): the quadrotor's origin is its centre of mass, axes x
-//! forward, y left, z up (the thesis body frame turned by T). A link's origin is its
-//! inboard joint and its axis is the local −z axis, so that a link of a level vehicle
-//! hangs straight down when its joint rotation is the identity; its centre of mass lies
-//! `center_of_mass` metres along that axis.
+//! Body frames (rapier, z up): a quadrotor's or a rigid payload's origin is its centre of
+//! mass, its axes the thesis body axes turned by T (x forward, y left, z up). A cable
+//! link's frame is described in `link_frame`.
 
 use rapier3d_f64::math::{Real, Vector};
 use rapier3d_f64::prelude::MassProperties;
-use slung_models::{CableLink, Quadrotor, VehicleModel};
+use slung_geometry::Mat3;
+use slung_models::{CableLink, PayloadAssembly, Quadrotor, VehicleModel};
 
 use crate::boundary::inertia_to_engine;
-
-/// The link axis in the link's own frame: from the inboard joint toward the payload.
-pub(crate) const LINK_AXIS: Vector = Vector::NEG_Z;
+use crate::link_frame::LinkOrigin;
 
 /// The quadrotor: mass m, inertia J (thesis body frame, turned into the z-up body frame),
 /// centre of mass at the origin.
-///
-/// A diagonal J is passed as principal moments directly; only a J with products of
-/// inertia goes through rapier's eigen-decomposition (which then picks the principal
-/// frame).
 pub(crate) fn quadrotor(q: &Quadrotor) -> MassProperties {
     rigid_body(q.mass, &q.inertia)
 }
 
 /// A rigid body of `mass` with the thesis body-frame inertia `inertia` about its centre
 /// of mass, which is the body frame's origin (the quadrotor; an assembly's payload).
-pub(crate) fn rigid_body(mass: Real, inertia: &slung_geometry::Mat3) -> MassProperties {
+///
+/// A diagonal J is passed as principal moments directly; only a J with products of
+/// inertia goes through rapier's eigen-decomposition (which then picks the principal
+/// frame).
+pub(crate) fn rigid_body(mass: Real, inertia: &Mat3) -> MassProperties {
     let j = inertia_to_engine(inertia);
     let diagonal = j.x_axis.y == 0.0
         && j.x_axis.z == 0.0
@@ -55,11 +53,11 @@ pub(crate) fn link_principal_inertia(link: &CableLink, link_inertia: Real) -> Ve
     Vector::new(perpendicular, perpendicular, or_default(link.axial_inertia))
 }
 
-/// Link i: mass mᵢ at `center_of_mass` along [`LINK_AXIS`], principal inertia from
-/// [`link_principal_inertia`] about the link's own axes.
-pub(crate) fn link(link: &CableLink, link_inertia: Real) -> MassProperties {
+/// A cable link whose frame origin is `origin`: mass mᵢ at its centre of mass, principal
+/// inertia from [`link_principal_inertia`] about the link's own axes.
+pub(crate) fn link(link: &CableLink, origin: LinkOrigin, link_inertia: Real) -> MassProperties {
     MassProperties::new(
-        LINK_AXIS * link.center_of_mass,
+        origin.center_of_mass(link),
         link.mass,
         link_principal_inertia(link, link_inertia),
     )
@@ -70,10 +68,28 @@ pub(crate) fn link(link: &CableLink, link_inertia: Real) -> MassProperties {
 /// simulates the same system as the engine (DESIGN.md §4, §5).
 pub fn engine_equivalent_model(model: &VehicleModel, link_inertia: Real) -> VehicleModel {
     let mut m = model.clone();
-    for l in &mut m.cable {
-        let j = link_principal_inertia(l, link_inertia);
-        l.inertia = j.x;
-        l.axial_inertia = j.z;
-    }
+    m.cable
+        .iter_mut()
+        .for_each(|l| give_engine_inertia(l, link_inertia));
     m
+}
+
+/// The assembly the engine actually simulates: `model` with every link's inertia replaced
+/// by what the engine gives it (`link_inertia` wherever the model has 0). Run on this
+/// model, the analytic Ch. 4 plant simulates the same system as the engine (DESIGN.md §4,
+/// §5).
+pub fn engine_equivalent_assembly(model: &PayloadAssembly, link_inertia: Real) -> PayloadAssembly {
+    let mut m = model.clone();
+    m.carriers
+        .iter_mut()
+        .flat_map(|c| c.cable.iter_mut())
+        .for_each(|l| give_engine_inertia(l, link_inertia));
+    m
+}
+
+/// Writes into `link` the inertia the engine gives it.
+fn give_engine_inertia(link: &mut CableLink, link_inertia: Real) {
+    let j = link_principal_inertia(link, link_inertia);
+    link.inertia = j.x;
+    link.axial_inertia = j.z;
 }

@@ -87,7 +87,7 @@ impl RapierPlant {
 
     /// The joints and point masses where rapier has them now (thesis frame).
     pub fn body_points(&self) -> Result<BodyPoints, PlantError> {
-        readback::points(&self.world, &self.vehicle)
+        readback::points(&self.world, &self.vehicle, &self.model)
     }
 
     /// The principal moments of inertia the engine gives each link (perpendicular,
@@ -140,26 +140,22 @@ impl RapierPlant {
     fn check_finite(&self) -> Result<(), PlantError> {
         let diverged = |what: String| PlantError::Diverged { t: self.t, what };
         if let Some(h) = self.world.quarantine().bodies().first() {
-            let name = if *h == self.vehicle.root {
-                self.vehicle.root_name.clone()
-            } else {
-                self.vehicle
-                    .links
-                    .iter()
-                    .find(|l| l.handle == *h)
-                    .map(|l| l.name.clone())
-                    .unwrap_or_else(|| "a body".into())
-            };
+            let name = self
+                .vehicle
+                .bodies()
+                .find(|b| b.handle == *h)
+                .map(|b| b.name.clone())
+                .unwrap_or_else(|| "a body".into());
             return Err(diverged(format!(
                 "rapier quarantined {name} (its pose or velocity became NaN or infinite)"
             )));
         }
-        let finite = match self.vehicle.multibody(&self.world) {
+        let finite = match self.vehicle.root.multibody(&self.world) {
             Some(mb) => mb.generalized_velocity().iter().all(|v| v.is_finite()),
             None => self
                 .world
                 .bodies
-                .get(self.vehicle.root)
+                .get(self.vehicle.root.handle)
                 .map(|rb| rb.linvel().is_finite() && rb.angvel().is_finite())
                 .unwrap_or(false),
         };
@@ -217,10 +213,10 @@ impl Plant for RapierPlant {
                     (self.disturbance.force(&s), self.disturbance.moment(&s))
                 }
             };
-            if !forcing::apply(&mut self.world, self.vehicle.root, input, &df, &dm) {
+            if !forcing::apply(&mut self.world, self.vehicle.root.handle, input, &df, &dm) {
                 return Err(PlantError::Unsupported(format!(
                     "{}: its body is missing from the rapier world",
-                    self.vehicle.root_name
+                    self.vehicle.root.name
                 )));
             }
             self.world.step();

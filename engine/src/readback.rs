@@ -19,11 +19,12 @@ use rapier3d_f64::dynamics::Multibody;
 use rapier3d_f64::math::{Pose, Vector};
 use rapier3d_f64::pipeline::PhysicsWorld;
 use slung_geometry::{project_tangent, Vec3};
+use slung_models::VehicleModel;
 use slung_plant::{LinkState, PlantError, RigidBodyState, State};
 
 use crate::boundary::{rotation_from_engine, vector_from_engine};
 use crate::build::Vehicle;
-use crate::mass::LINK_AXIS;
+use crate::link_frame::{LinkOrigin, LINK_AXIS};
 
 /// Points of the engine bodies as rapier places them, thesis frame, m. These come from
 /// the engine's own poses rather than from x + Σ lᵢ qᵢ, so they show whether the joints
@@ -40,7 +41,7 @@ pub struct BodyPoints {
 
 /// The state of `vehicle` at time `t`.
 pub(crate) fn read(world: &PhysicsWorld, vehicle: &Vehicle, t: f64) -> Result<State, PlantError> {
-    let Some(mb) = vehicle.multibody(world) else {
+    let Some(mb) = vehicle.root.multibody(world) else {
         return read_plain(world, vehicle, t);
     };
     let (root_pose, root_lin, root_ang) = twist(mb, 0, vehicle)?;
@@ -62,11 +63,15 @@ pub(crate) fn read(world: &PhysicsWorld, vehicle: &Vehicle, t: f64) -> Result<St
 }
 
 /// The points of [`BodyPoints`].
-pub(crate) fn points(world: &PhysicsWorld, vehicle: &Vehicle) -> Result<BodyPoints, PlantError> {
-    let Some(mb) = vehicle.multibody(world) else {
+pub(crate) fn points(
+    world: &PhysicsWorld,
+    vehicle: &Vehicle,
+    model: &VehicleModel,
+) -> Result<BodyPoints, PlantError> {
+    let Some(mb) = vehicle.root.multibody(world) else {
         let rb = world
             .bodies
-            .get(vehicle.root)
+            .get(vehicle.root.handle)
             .ok_or_else(|| lost(vehicle))?;
         return Ok(BodyPoints {
             vehicle: vector_from_engine(rb.translation()),
@@ -77,11 +82,11 @@ pub(crate) fn points(world: &PhysicsWorld, vehicle: &Vehicle) -> Result<BodyPoin
     let root = pose(mb, 0, vehicle)?;
     let mut joints = Vec::with_capacity(vehicle.links.len());
     let mut centers_of_mass = Vec::with_capacity(vehicle.links.len());
-    for link in &vehicle.links {
+    for (link, l) in vehicle.links.iter().zip(&model.cable) {
         let p = pose(mb, link.id, vehicle)?;
         joints.push(vector_from_engine(p.translation));
         centers_of_mass.push(vector_from_engine(
-            p.transform_point(LINK_AXIS * link.center_of_mass),
+            p.transform_point(LinkOrigin::VehicleEnd.center_of_mass(l)),
         ));
     }
     Ok(BodyPoints {
@@ -96,7 +101,7 @@ pub(crate) fn points(world: &PhysicsWorld, vehicle: &Vehicle) -> Result<BodyPoin
 fn read_plain(world: &PhysicsWorld, vehicle: &Vehicle, t: f64) -> Result<State, PlantError> {
     let rb = world
         .bodies
-        .get(vehicle.root)
+        .get(vehicle.root.handle)
         .ok_or_else(|| lost(vehicle))?;
     let r = rotation_from_engine(*rb.rotation());
     Ok(State {
@@ -114,7 +119,7 @@ fn read_plain(world: &PhysicsWorld, vehicle: &Vehicle, t: f64) -> Result<State, 
 fn lost(vehicle: &Vehicle) -> PlantError {
     PlantError::Unsupported(format!(
         "{}: its body or multibody is missing from the rapier world",
-        vehicle.root_name
+        vehicle.root.name
     ))
 }
 

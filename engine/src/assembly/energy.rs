@@ -8,11 +8,12 @@ use slung_geometry::Vec3;
 use slung_models::{PayloadAssembly, GRAVITY};
 use slung_plant::PlantError;
 
-use super::build::AssemblyBodies;
-use super::mass::link_center_of_mass;
+use super::build::AssemblyTree;
 use crate::boundary::{rotation_from_engine, vector_from_engine};
-use crate::mass::{link_principal_inertia, LINK_AXIS};
+use crate::link_frame::{LinkOrigin, LINK_AXIS};
+use crate::mass::link_principal_inertia;
 use crate::readback::link_twist;
+use crate::tree;
 
 /// Points of the engine bodies as rapier places them, thesis frame, m. They come from the
 /// engine's poses rather than from x₀ + R₀ρᵢ − Σ l q, so they show whether the joints
@@ -29,11 +30,11 @@ pub struct AssemblyPoints {
 
 pub(crate) fn points(
     world: &PhysicsWorld,
-    bodies: &AssemblyBodies,
+    bodies: &AssemblyTree,
     model: &PayloadAssembly,
 ) -> Result<AssemblyPoints, PlantError> {
-    let lost = || bodies.lost();
-    let mb = bodies.multibody(world).ok_or_else(lost)?;
+    let lost = || tree::lost(&bodies.payload);
+    let mb = bodies.payload.multibody(world).ok_or_else(lost)?;
     let origin = |id: usize| -> Result<Vec3, PlantError> {
         Ok(vector_from_engine(link_twist(mb, id, lost)?.0.translation))
     };
@@ -45,7 +46,7 @@ pub(crate) fn points(
         for (lb, l) in cb.links.iter().zip(&c.cable) {
             let (pose, _, _) = link_twist(mb, lb.id, lost)?;
             cable.push(vector_from_engine(
-                pose.transform_point(link_center_of_mass(l)),
+                pose.transform_point(LinkOrigin::PayloadEnd.center_of_mass(l)),
             ));
         }
         links.push(cable);
@@ -62,12 +63,12 @@ pub(crate) fn points(
 /// gravitational potential −m g e₃ · x of every centre of mass (thesis frame, e₃ down).
 pub(crate) fn mechanical_energy(
     world: &PhysicsWorld,
-    bodies: &AssemblyBodies,
+    bodies: &AssemblyTree,
     model: &PayloadAssembly,
     link_inertia: f64,
 ) -> Result<f64, PlantError> {
-    let lost = || bodies.lost();
-    let mb = bodies.multibody(world).ok_or_else(lost)?;
+    let lost = || tree::lost(&bodies.payload);
+    let mb = bodies.payload.multibody(world).ok_or_else(lost)?;
     let potential = |m: f64, x: &Vec3| -m * GRAVITY * x.z;
     // A rigid body whose frame origin is its centre of mass: ½ m v² + ½ Ω·JΩ + V.
     let rigid = |id: usize, m: f64, j: &slung_geometry::Mat3| -> Result<f64, PlantError> {
@@ -89,7 +90,8 @@ pub(crate) fn mechanical_energy(
             let j = link_principal_inertia(l, link_inertia);
             let spin = ang.dot(axis);
             let swing = ang - axis * spin;
-            let x = vector_from_engine(pose.transform_point(link_center_of_mass(l)));
+            let x =
+                vector_from_engine(pose.transform_point(LinkOrigin::PayloadEnd.center_of_mass(l)));
             e += 0.5 * l.mass * lin.length_squared()
                 + 0.5 * (j.x * swing.length_squared() + j.z * spin * spin)
                 + potential(l.mass, &x);

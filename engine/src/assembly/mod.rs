@@ -18,9 +18,7 @@
 //! axes before each one, velocities read as `body_jacobian · q̇`.
 //!
 //! One concept per file:
-//! - `mass`: mass properties of the payload and the links, and
-//!   [`engine_equivalent_assembly`];
-//! - `build`: the multibody tree from a [`PayloadAssembly`](slung_models::PayloadAssembly);
+//! - `build`: the multibody tree of a [`PayloadAssembly`](slung_models::PayloadAssembly);
 //! - `state`: an [`AssemblyState`](slung_plant::AssemblyState) written into the joint
 //!   coordinates, and read back;
 //! - `energy`: the engine's own mechanical energy and body points;
@@ -28,10 +26,9 @@
 
 mod build;
 mod energy;
-mod mass;
 mod plant;
 mod state;
 
+pub use crate::mass::engine_equivalent_assembly;
 pub use energy::AssemblyPoints;
-pub use mass::engine_equivalent_assembly;
 pub use plant::RapierAssemblyPlant;

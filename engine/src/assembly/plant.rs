@@ -9,10 +9,10 @@ use slung_plant::{
     PlantError, RigidBodyState, SystemState,
 };
 
-use super::build::{build, AssemblyBodies};
+use super::build::{build, AssemblyTree};
 use super::energy::{self, AssemblyPoints};
 use super::state;
-use crate::{forcing, settings, EngineOptions};
+use crate::{forcing, settings, tree, EngineOptions};
 
 /// Tolerance on the initial state's distance from the manifold (as the analytic plant).
 const INITIAL_STATE_TOLERANCE: f64 = 1e-9;
@@ -30,7 +30,7 @@ pub struct RapierAssemblyPlant {
     /// The model as the plant interface reports it.
     system: System,
     world: PhysicsWorld,
-    bodies: AssemblyBodies,
+    bodies: AssemblyTree,
     disturbance: AssemblyDisturbance,
     options: EngineOptions,
     t: f64,
@@ -156,7 +156,7 @@ impl RapierAssemblyPlant {
         if let Some(h) = self.world.quarantine().bodies().first() {
             let name = self
                 .bodies
-                .all()
+                .bodies()
                 .find(|b| b.handle == *h)
                 .map(|b| b.name.clone())
                 .unwrap_or_else(|| "a body".into());
@@ -166,6 +166,7 @@ impl RapierAssemblyPlant {
         }
         let finite = self
             .bodies
+            .payload
             .multibody(&self.world)
             .map(|mb| mb.generalized_velocity().iter().all(|v| v.is_finite()))
             .unwrap_or(false);
@@ -212,7 +213,7 @@ impl Plant for RapierAssemblyPlant {
             for (i, (u, cb)) in inputs.iter().zip(&self.bodies.carriers).enumerate() {
                 let (df, dm) = (self.disturbance.force(i), self.disturbance.moment(i));
                 if !forcing::apply(&mut self.world, cb.vehicle.handle, u, &df, &dm) {
-                    return Err(self.bodies.lost());
+                    return Err(tree::lost(&self.bodies.payload));
                 }
             }
             self.world.step();

@@ -17,23 +17,23 @@ use rapier3d_f64::pipeline::PhysicsWorld;
 use slung_geometry::project_tangent;
 use slung_plant::{AssemblyState, CarrierState, LinkState, PlantError, RigidBodyState};
 
-use super::build::AssemblyBodies;
+use super::build::AssemblyTree;
 use crate::boundary::{
     rotation_from_engine, rotation_to_engine, vector_from_engine, vector_to_engine,
 };
 use crate::initial_state::{spherical_dofs, world_rotation};
-use crate::mass::LINK_AXIS;
+use crate::link_frame::LINK_AXIS;
 use crate::readback::link_twist;
-use crate::settings;
+use crate::{settings, tree};
 
 /// Puts the assembly in `state`. Call once, on a freshly built world (the joint rotations
 /// are composed onto the identity rotations a new joint starts from).
 pub(crate) fn write(
     world: &mut PhysicsWorld,
-    bodies: &AssemblyBodies,
+    bodies: &AssemblyTree,
     state: &AssemblyState,
 ) -> Result<(), PlantError> {
-    let lost = || bodies.lost();
+    let lost = || tree::lost(&bodies.payload);
     let b = &state.payload;
     let pose = Pose::from_parts(vector_to_engine(&b.x), rotation_to_engine(&b.r));
     let linvel = vector_to_engine(&b.v);
@@ -124,11 +124,11 @@ pub(crate) fn write(
 /// The state of the assembly at time `t`.
 pub(crate) fn read(
     world: &PhysicsWorld,
-    bodies: &AssemblyBodies,
+    bodies: &AssemblyTree,
     t: f64,
 ) -> Result<AssemblyState, PlantError> {
-    let lost = || bodies.lost();
-    let mb = bodies.multibody(world).ok_or_else(lost)?;
+    let lost = || tree::lost(&bodies.payload);
+    let mb = bodies.payload.multibody(world).ok_or_else(lost)?;
     let rigid = |id: usize| -> Result<RigidBodyState, PlantError> {
         let (pose, lin, ang): (Pose, Vector, Vector) = link_twist(mb, id, lost)?;
         let r = rotation_from_engine(pose.rotation);
