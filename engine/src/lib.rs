@@ -17,10 +17,11 @@
 //! - `link_frame`: a cable link's own frame, whichever end the tree grows from;
 //! - `tree`: the one multibody tree and the steps that build it (bodies, spherical
 //!   joints, a cable hung link by link, multibody indices);
-//! - `build`: the tree of a [`VehicleModel`](slung_models::VehicleModel);
-//! - `initial_state`: a thesis-frame [`State`](slung_plant::State) written into the
-//!   joint coordinates;
-//! - `readback`: the engine's configuration read back as a thesis-frame state;
+//! - `initial_state`: a thesis-frame state written into the tree's joint coordinates
+//!   (the root's pose and twist, each chain's rotations and angular velocities);
+//! - `readback`: a rigid body's or a cable link's state read back in the thesis frame;
+//! - `vehicle`: the Ch. 2–3 vehicle's tree, state and body points;
+//! - `assembly`: the Ch. 4 assembly's tree, state, energy and plant;
 //! - `forcing`: thrust, moment and disturbance applied at every engine step;
 //! - `plant`: [`RapierPlant`], the [`Plant`](slung_plant::Plant) implementation.
 //!
@@ -31,7 +32,6 @@
 
 pub mod assembly;
 mod boundary;
-mod build;
 mod forcing;
 mod initial_state;
 mod link_frame;
@@ -41,9 +41,10 @@ mod plant;
 mod readback;
 mod settings;
 mod tree;
+mod vehicle;
 
 pub use assembly::{engine_equivalent_assembly, RapierAssemblyPlant};
 pub use mass::engine_equivalent_model;
 pub use options::EngineOptions;
 pub use plant::RapierPlant;
-pub use readback::BodyPoints;
+pub use vehicle::BodyPoints;

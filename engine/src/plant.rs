@@ -7,9 +7,10 @@ use slung_plant::{
     check_step, Disturbance, Input, Plant, PlantError, Regressor, State, SystemState,
 };
 
-use crate::build::{build, Vehicle};
-use crate::readback::{self, BodyPoints};
-use crate::{forcing, initial_state, settings, EngineOptions};
+use crate::vehicle::build::{build, Vehicle};
+use crate::vehicle::points::{self, BodyPoints};
+use crate::vehicle::state;
+use crate::{forcing, settings, EngineOptions};
 
 /// Tolerance on the initial state's distance from the manifold (as the analytic plant).
 const INITIAL_STATE_TOLERANCE: f64 = 1e-9;
@@ -62,7 +63,7 @@ impl RapierPlant {
         check_disturbance(&disturbance, &initial)?;
 
         let (mut world, vehicle) = build(&model, &options)?;
-        initial_state::write(&mut world, &vehicle, &initial)?;
+        state::write(&mut world, &vehicle, &initial)?;
         let constant_disturbance = (matches!(disturbance.regressor_x, Regressor::Identity)
             && matches!(disturbance.regressor_r, Regressor::Identity))
         .then(|| (disturbance.force(&initial), disturbance.moment(&initial)));
@@ -87,7 +88,7 @@ impl RapierPlant {
 
     /// The joints and point masses where rapier has them now (thesis frame).
     pub fn body_points(&self) -> Result<BodyPoints, PlantError> {
-        readback::points(&self.world, &self.vehicle, &self.model)
+        points::points(&self.world, &self.vehicle, &self.model)
     }
 
     /// The principal moments of inertia the engine gives each link (perpendicular,
@@ -102,7 +103,7 @@ impl RapierPlant {
 
     /// Reads the state and compares it with what was written.
     fn verify_initial_state(&self, initial: &State) -> Result<(), PlantError> {
-        let s = readback::read(&self.world, &self.vehicle, initial.t)?;
+        let s = state::read(&self.world, &self.vehicle, initial.t)?;
         let b = (&s.body, &initial.body);
         let mut worst = [
             ("x", (b.0.x - b.1.x).norm() / (1.0 + b.1.x.norm())),
@@ -172,7 +173,7 @@ impl RapierPlant {
     pub fn vehicle_state(&self) -> State {
         // Every handle was checked at construction and none is ever removed, so the
         // read cannot fail; a NaN state reports a failure the way step() would.
-        readback::read(&self.world, &self.vehicle, self.t).unwrap_or_else(|_| State {
+        state::read(&self.world, &self.vehicle, self.t).unwrap_or_else(|_| State {
             t: self.t,
             body: slung_plant::RigidBodyState {
                 x: Vec3::repeat(f64::NAN),
@@ -209,7 +210,7 @@ impl Plant for RapierPlant {
             let (df, dm) = match self.constant_disturbance {
                 Some(d) => d,
                 None => {
-                    let s = readback::read(&self.world, &self.vehicle, t0 + k as f64 * h)?;
+                    let s = state::read(&self.world, &self.vehicle, t0 + k as f64 * h)?;
                     (self.disturbance.force(&s), self.disturbance.moment(&s))
                 }
             };

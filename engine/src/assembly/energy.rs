@@ -12,7 +12,7 @@ use super::build::AssemblyTree;
 use crate::boundary::{rotation_from_engine, vector_from_engine};
 use crate::link_frame::{LinkOrigin, LINK_AXIS};
 use crate::mass::link_principal_inertia;
-use crate::readback::link_twist;
+use crate::readback::{link_pose, link_twist};
 use crate::tree;
 
 /// Points of the engine bodies as rapier places them, thesis frame, m. They come from the
@@ -36,7 +36,7 @@ pub(crate) fn points(
     let lost = || tree::lost(&bodies.payload);
     let mb = bodies.payload.multibody(world).ok_or_else(lost)?;
     let origin = |id: usize| -> Result<Vec3, PlantError> {
-        Ok(vector_from_engine(link_twist(mb, id, lost)?.0.translation))
+        Ok(vector_from_engine(link_pose(mb, id, lost)?.translation))
     };
     let mut links = Vec::with_capacity(bodies.carriers.len());
     let mut vehicles = Vec::with_capacity(bodies.carriers.len());
@@ -44,7 +44,7 @@ pub(crate) fn points(
         vehicles.push(origin(cb.vehicle.id)?);
         let mut cable = Vec::with_capacity(cb.links.len());
         for (lb, l) in cb.links.iter().zip(&c.cable) {
-            let (pose, _, _) = link_twist(mb, lb.id, lost)?;
+            let pose = link_pose(mb, lb.id, lost)?;
             cable.push(vector_from_engine(
                 pose.transform_point(LinkOrigin::PayloadEnd.center_of_mass(l)),
             ));

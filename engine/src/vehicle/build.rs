@@ -31,7 +31,7 @@ impl Vehicle {
 }
 
 /// A rapier world holding `model`, every body at the origin at rest (the initial state
-/// is written by `initial_state::write`).
+/// is written by `state::write`).
 pub(crate) fn build(
     model: &VehicleModel,
     options: &EngineOptions,
