@@ -1,12 +1,14 @@
-//! The engine plant: the slung-load vehicle simulated by rapier (`rapier3d-f64`), the
+//! The engine plant: the slung-load systems simulated by rapier (`rapier3d-f64`), the
 //! independent second opinion against which the analytic plant is cross-validated
 //! (DESIGN.md §1, §5).
 //!
-//! The whole vehicle is one rapier multibody tree in reduced coordinates: the quadrotor is
-//! the free-floating root, each cable link a rigid body joined to its parent by a
-//! spherical multibody joint (DESIGN.md §4). Everything the plant reports is in the thesis
-//! frame (e₃ down); rapier works z-up, and the two meet in `boundary` only, through
-//! `slung_geometry::frames`.
+//! Every system is one rapier multibody tree in reduced coordinates: the quadrotor is the
+//! free-floating root of a Ch. 2–3 vehicle, the rigid payload the root of a Ch. 4
+//! assembly, and each cable link and carried quadrotor a rigid body joined to its parent
+//! by a spherical multibody joint (DESIGN.md §4). One plant, [`EnginePlant`], runs either
+//! tree: [`RapierPlant`] is it over the vehicle's, [`RapierAssemblyPlant`] over the
+//! assembly's. Everything the plant reports is in the thesis frame (e₃ down); rapier
+//! works z-up, and the two meet in `boundary` only, through `slung_geometry::frames`.
 //!
 //! One concept per file:
 //! - `options`: the plant's options ([`EngineOptions`]);
@@ -20,10 +22,12 @@
 //! - `initial_state`: a thesis-frame state written into the tree's joint coordinates
 //!   (the root's pose and twist, each chain's rotations and angular velocities);
 //! - `readback`: a rigid body's or a cable link's state read back in the thesis frame;
-//! - `vehicle`: the Ch. 2–3 vehicle's tree, state and body points;
-//! - `assembly`: the Ch. 4 assembly's tree, state, energy and plant;
+//! - `verify`: how far the state read back is from the initial state written;
 //! - `forcing`: thrust, moment and disturbance applied at every engine step;
-//! - `plant`: [`RapierPlant`], the [`Plant`](slung_plant::Plant) implementation.
+//! - `system_tree`: what the plant needs from a kind of system (`SystemTree`);
+//! - `plant`: [`EnginePlant`], the [`Plant`](slung_plant::Plant) implementation;
+//! - `vehicle`: the Ch. 2–3 vehicle's tree, state, body points and [`RapierPlant`];
+//! - `assembly`: the Ch. 4 assembly's tree, state, energy and [`RapierAssemblyPlant`].
 //!
 //! The integrator is rapier's: first order (semi-implicit Euler on the generalised
 //! velocities, with a linearised implicit treatment of the gyroscopic and Coriolis
@@ -40,11 +44,13 @@ mod options;
 mod plant;
 mod readback;
 mod settings;
+mod system_tree;
 mod tree;
 mod vehicle;
+mod verify;
 
 pub use assembly::{engine_equivalent_assembly, RapierAssemblyPlant};
 pub use mass::engine_equivalent_model;
 pub use options::EngineOptions;
-pub use plant::RapierPlant;
-pub use vehicle::BodyPoints;
+pub use plant::EnginePlant;
+pub use vehicle::{BodyPoints, RapierPlant};

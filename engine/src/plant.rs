@@ -1,81 +1,80 @@
-//! [`RapierPlant`]: the engine plant behind the [`Plant`] interface.
+//! [`EnginePlant`]: the one rapier plant, behind the [`Plant`] interface, for every kind
+//! of system; [`RapierPlant`](crate::RapierPlant) (Ch. 2–3) and
+//! [`RapierAssemblyPlant`](crate::RapierAssemblyPlant) (Ch. 4) are it over their trees.
+//!
+//! Construction checks everything before touching rapier, builds the tree, writes the
+//! initial state and reads it back. A control step is `substeps` engine steps; before
+//! each one, every vehicle's thrust −fᵢRᵢe₃ and moment Mᵢ + Δ_Ri are re-applied along its
+//! body axes of that instant and Δ_xi inertially (see `forcing`), and after each one the
+//! plant stops at the first non-finite velocity.
+
+use std::fmt;
 
 use rapier3d_f64::pipeline::PhysicsWorld;
-use slung_geometry::Vec3;
-use slung_models::{System, VehicleModel};
-use slung_plant::{
-    check_step, Disturbance, Input, Plant, PlantError, Regressor, State, SystemState,
-};
+use slung_models::System;
+use slung_plant::{check_step, Input, Plant, PlantError, SystemState};
 
-use crate::vehicle::build::{build, Vehicle};
-use crate::vehicle::points::{self, BodyPoints};
-use crate::vehicle::state;
-use crate::{forcing, settings, EngineOptions};
+use crate::system_tree::SystemTree;
+use crate::{forcing, settings, tree, EngineOptions};
 
 /// Tolerance on the initial state's distance from the manifold (as the analytic plant).
-const INITIAL_STATE_TOLERANCE: f64 = 1e-9;
+pub(crate) const INITIAL_STATE_TOLERANCE: f64 = 1e-9;
 
-/// How far the state read back after writing the initial state may be from it. The
-/// round trip (matrix → quaternion → matrix, direction → shortest arc → axis) costs a
-/// few ulps; anything larger means the engine is not in the state it was given.
+/// How far the state read back after writing the initial state may be from it (see
+/// `verify`).
 const READBACK_TOLERANCE: f64 = 1e-12;
 
-/// The vehicle of a [`VehicleModel`] simulated by rapier's reduced-coordinate multibody
-/// (DESIGN.md §1, §4). States in and out are in the thesis frame.
-pub struct RapierPlant {
-    model: VehicleModel,
+/// A system simulated by rapier's reduced-coordinate multibody, as one tree (DESIGN.md
+/// §1, §4). States in and out are in the thesis frame.
+pub struct EnginePlant<T: SystemTree> {
+    pub(crate) model: T::Model,
     /// The model as the plant interface reports it.
     system: System,
-    world: PhysicsWorld,
-    vehicle: Vehicle,
-    disturbance: Disturbance,
-    /// Δ_x, Δ_R when the disturbance does not depend on the state (no read-back needed).
-    constant_disturbance: Option<(Vec3, Vec3)>,
-    options: EngineOptions,
+    pub(crate) world: PhysicsWorld,
+    /// Where each body of the model is in `world`.
+    pub(crate) tree: T,
+    /// The disturbance, as the engine steps evaluate it.
+    disturbance: T::StepDisturbance,
+    pub(crate) options: EngineOptions,
     t: f64,
 }
 
-impl std::fmt::Debug for RapierPlant {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("RapierPlant")
-            .field("model", &self.model.name)
-            .field("links", &self.vehicle.links.len())
+impl<T: SystemTree> fmt::Debug for EnginePlant<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (counted, count) = self.tree.debug_count();
+        f.debug_struct(T::PLANT)
+            .field("model", &self.system.name())
+            .field(counted, &count)
             .field("options", &self.options)
             .field("t", &self.t)
             .finish_non_exhaustive()
     }
 }
 
-impl RapierPlant {
+impl<T: SystemTree> EnginePlant<T> {
     /// A plant of `model` starting from `initial` (thesis frame), under `disturbance`.
     ///
     /// Fails, naming the element, on a model, state, disturbance or option it cannot
     /// simulate; never panics.
-    pub fn new(
-        model: VehicleModel,
-        initial: State,
-        disturbance: Disturbance,
+    pub(crate) fn start(
+        model: T::Model,
+        initial: T::State,
+        disturbance: T::Disturbance,
         options: EngineOptions,
     ) -> Result<Self, PlantError> {
         options.check()?;
-        model.validate()?;
-        initial.check(&model, INITIAL_STATE_TOLERANCE)?;
-        check_disturbance(&disturbance, &initial)?;
+        T::check(&model, &initial, &disturbance)?;
 
-        let (mut world, vehicle) = build(&model, &options)?;
-        state::write(&mut world, &vehicle, &initial)?;
-        let constant_disturbance = (matches!(disturbance.regressor_x, Regressor::Identity)
-            && matches!(disturbance.regressor_r, Regressor::Identity))
-        .then(|| (disturbance.force(&initial), disturbance.moment(&initial)));
+        let (mut world, tree) = T::build(&model, &options)?;
+        tree.write(&mut world, &initial)?;
         let plant = Self {
-            system: System::from(model.clone()),
+            disturbance: T::step_disturbance(disturbance, &initial),
+            system: model.clone().into(),
             model,
             world,
-            vehicle,
-            disturbance,
-            constant_disturbance,
+            tree,
             options,
-            t: initial.t,
+            t: T::time(&initial),
         };
         plant.verify_initial_state(&initial)?;
         Ok(plant)
@@ -86,63 +85,28 @@ impl RapierPlant {
         self.options
     }
 
-    /// The joints and point masses where rapier has them now (thesis frame).
-    pub fn body_points(&self) -> Result<BodyPoints, PlantError> {
-        points::points(&self.world, &self.vehicle, &self.model)
-    }
-
-    /// The principal moments of inertia the engine gives each link (perpendicular,
-    /// perpendicular, axial), kg m²: the model's, with `link_inertia` for each zero.
-    pub fn link_principal_inertia(&self) -> Vec<[f64; 3]> {
-        self.model
-            .cable
-            .iter()
-            .map(|l| crate::mass::link_principal_inertia(l, self.options.link_inertia).to_array())
-            .collect()
+    /// The current state in the kind's coordinates.
+    pub(crate) fn current_state(&self) -> T::State {
+        // Every handle was checked at construction and none is ever removed, so the read
+        // cannot fail; a NaN state reports a failure the way step() would.
+        self.tree
+            .read(&self.world, self.t)
+            .unwrap_or_else(|_| self.tree.nan_state(self.t))
     }
 
     /// Reads the state and compares it with what was written.
-    fn verify_initial_state(&self, initial: &State) -> Result<(), PlantError> {
-        let s = state::read(&self.world, &self.vehicle, initial.t)?;
-        let b = (&s.body, &initial.body);
-        let mut worst = [
-            ("x", (b.0.x - b.1.x).norm() / (1.0 + b.1.x.norm())),
-            ("v", (b.0.v - b.1.v).norm() / (1.0 + b.1.v.norm())),
-            ("R", (b.0.r - b.1.r).norm()),
-            (
-                "Omega",
-                (b.0.omega - b.1.omega).norm() / (1.0 + b.1.omega.norm()),
-            ),
-        ]
-        .map(|(what, e)| (what.to_string(), e))
-        .to_vec();
-        for (i, (a, w)) in s.links.iter().zip(&initial.links).enumerate() {
-            let name = &self.model.cable[i].name;
-            let omega = w.omega - w.q * w.q.dot(&w.omega);
-            worst.push((format!("q of {name}"), (a.q - w.q).norm()));
-            worst.push((
-                format!("omega of {name}"),
-                (a.omega - omega).norm() / (1.0 + omega.norm()),
-            ));
-        }
-        match worst
-            .into_iter()
-            .find(|(_, e)| e.is_nan() || *e > READBACK_TOLERANCE)
-        {
-            None => Ok(()),
-            Some((what, e)) => Err(PlantError::InitialState(format!(
-                "the engine does not hold the initial {what}: read back {e:.3e} away"
-            ))),
-        }
+    fn verify_initial_state(&self, initial: &T::State) -> Result<(), PlantError> {
+        let read = self.tree.read(&self.world, T::time(initial))?;
+        self.tree.gaps(&read, initial).check(READBACK_TOLERANCE)
     }
 
-    /// Every generalised velocity (or, for a bare quadrotor, its velocity) is finite and
+    /// Every generalised velocity (or, for a plain body, its velocity) is finite and
     /// rapier quarantined nothing.
     fn check_finite(&self) -> Result<(), PlantError> {
         let diverged = |what: String| PlantError::Diverged { t: self.t, what };
         if let Some(h) = self.world.quarantine().bodies().first() {
             let name = self
-                .vehicle
+                .tree
                 .bodies()
                 .find(|b| b.handle == *h)
                 .map(|b| b.name.clone())
@@ -151,12 +115,13 @@ impl RapierPlant {
                 "rapier quarantined {name} (its pose or velocity became NaN or infinite)"
             )));
         }
-        let finite = match self.vehicle.root.multibody(&self.world) {
+        let root = self.tree.root();
+        let finite = match root.multibody(&self.world) {
             Some(mb) => mb.generalized_velocity().iter().all(|v| v.is_finite()),
             None => self
                 .world
                 .bodies
-                .get(self.vehicle.root.handle)
+                .get(root.handle)
                 .map(|rb| rb.linvel().is_finite() && rb.angvel().is_finite())
                 .unwrap_or(false),
         };
@@ -168,25 +133,7 @@ impl RapierPlant {
     }
 }
 
-impl RapierPlant {
-    /// The current state in the Ch. 2–3 coordinates.
-    pub fn vehicle_state(&self) -> State {
-        // Every handle was checked at construction and none is ever removed, so the
-        // read cannot fail; a NaN state reports a failure the way step() would.
-        state::read(&self.world, &self.vehicle, self.t).unwrap_or_else(|_| State {
-            t: self.t,
-            body: slung_plant::RigidBodyState {
-                x: Vec3::repeat(f64::NAN),
-                v: Vec3::repeat(f64::NAN),
-                r: slung_geometry::Mat3::repeat(f64::NAN),
-                omega: Vec3::repeat(f64::NAN),
-            },
-            links: Vec::new(),
-        })
-    }
-}
-
-impl Plant for RapierPlant {
+impl<T: SystemTree> Plant for EnginePlant<T> {
     fn name(&self) -> &'static str {
         "rapier"
     }
@@ -196,29 +143,26 @@ impl Plant for RapierPlant {
     }
 
     fn state(&self) -> SystemState {
-        SystemState::Vehicle(self.vehicle_state())
+        self.current_state().into()
     }
 
     fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
         check_step(&self.system, self.t, inputs, dt)?;
-        let input = &inputs[0];
         let t0 = self.t;
         let n = self.options.substeps;
         let h = dt / n as f64;
         self.world.integration_parameters = settings::integration_parameters(h);
         for k in 0..n {
-            let (df, dm) = match self.constant_disturbance {
-                Some(d) => d,
-                None => {
-                    let s = state::read(&self.world, &self.vehicle, t0 + k as f64 * h)?;
-                    (self.disturbance.force(&s), self.disturbance.moment(&s))
+            let t = t0 + k as f64 * h;
+            // Thrust −fᵢRᵢe₃ and Mᵢ (+ Δ_Ri) along vehicle i's axes of this instant, Δ_xi
+            // inertial: re-applied before every engine step (see `forcing`).
+            for (i, (u, vehicle)) in inputs.iter().zip(self.tree.vehicles()).enumerate() {
+                let (df, dm) = self
+                    .tree
+                    .disturbance_on(&self.disturbance, &self.world, i, t)?;
+                if !forcing::apply(&mut self.world, vehicle.handle, u, &df, &dm) {
+                    return Err(tree::lost(self.tree.root()));
                 }
-            };
-            if !forcing::apply(&mut self.world, self.vehicle.root.handle, input, &df, &dm) {
-                return Err(PlantError::Unsupported(format!(
-                    "{}: its body is missing from the rapier world",
-                    self.vehicle.root.name
-                )));
             }
             self.world.step();
             self.t = t0 + (k + 1) as f64 * h;
@@ -228,28 +172,4 @@ impl Plant for RapierPlant {
         self.t = t0 + dt;
         Ok(())
     }
-}
-
-/// θ must have one entry per column of W, and be finite.
-fn check_disturbance(d: &Disturbance, initial: &State) -> Result<(), PlantError> {
-    for (name, w, theta) in [
-        ("x", &d.regressor_x, &d.theta_x),
-        ("R", &d.regressor_r, &d.theta_r),
-    ] {
-        let w_at = w.evaluate(initial);
-        if w_at.nrows() != 3 || theta.len() != w_at.ncols() {
-            return Err(PlantError::Input(format!(
-                "disturbance W_{name} is {}×{} but must be 3×{} for θ_{name}",
-                w_at.nrows(),
-                w_at.ncols(),
-                theta.len()
-            )));
-        }
-        if theta.iter().any(|v| !v.is_finite()) {
-            return Err(PlantError::Input(format!(
-                "disturbance θ_{name} has a non-finite entry"
-            )));
-        }
-    }
-    Ok(())
 }

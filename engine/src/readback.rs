@@ -17,7 +17,7 @@
 use rapier3d_f64::dynamics::Multibody;
 use rapier3d_f64::math::{Pose, Vector};
 use rapier3d_f64::pipeline::PhysicsWorld;
-use slung_geometry::project_tangent;
+use slung_geometry::{project_tangent, Mat3, Vec3};
 use slung_plant::{LinkState, PlantError, RigidBodyState};
 
 use crate::boundary::{rotation_from_engine, vector_from_engine};
@@ -103,4 +103,22 @@ pub(crate) fn link_twist(
         Vector::new(t[0], t[1], t[2]),
         Vector::new(t[3], t[4], t[5]),
     ))
+}
+
+/// A rigid-body state of NaNs (what a read that cannot fail reports if it ever does, the
+/// way a diverged step would).
+pub(crate) fn nan_rigid_body() -> RigidBodyState {
+    let nan = Vec3::repeat(f64::NAN);
+    RigidBodyState {
+        x: nan,
+        v: nan,
+        r: Mat3::repeat(f64::NAN),
+        omega: nan,
+    }
+}
+
+/// A link state of NaNs.
+pub(crate) fn nan_link() -> LinkState {
+    let nan = Vec3::repeat(f64::NAN);
+    LinkState { q: nan, omega: nan }
 }

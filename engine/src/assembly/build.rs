@@ -17,7 +17,7 @@ use crate::{mass, EngineOptions};
 
 /// Vehicle i and its cable in the engine.
 #[derive(Clone, Debug)]
-pub(crate) struct CarrierBodies {
+pub struct CarrierBodies {
     /// Links j = 1…nᵢ, in model order (vehicle → payload); the tree runs the other way.
     pub links: Vec<TreeBody>,
     /// The quadrotor, the leaf of this cable.
@@ -26,22 +26,11 @@ pub(crate) struct CarrierBodies {
 
 /// Where the assembly lives in the rapier world.
 #[derive(Clone, Debug)]
-pub(crate) struct AssemblyTree {
+pub struct AssemblyTree {
     /// The payload: link 0, the root.
     pub payload: TreeBody,
     /// One per vehicle, in model order.
     pub carriers: Vec<CarrierBodies>,
-}
-
-impl AssemblyTree {
-    /// Every body, payload first, then each carrier's links (model order) and vehicle.
-    pub fn bodies(&self) -> impl Iterator<Item = &TreeBody> {
-        std::iter::once(&self.payload).chain(
-            self.carriers
-                .iter()
-                .flat_map(|c| c.links.iter().chain(std::iter::once(&c.vehicle))),
-        )
-    }
 }
 
 /// A rapier world holding `model`, every body at the origin at rest (the initial state

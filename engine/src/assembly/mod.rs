@@ -12,17 +12,17 @@
 //! - quadrotor i is the leaf, joined to the vehicle end of link 1 by a spherical joint at
 //!   its centre of mass (eq. `xi`).
 //!
-//! The same practices as the single-vehicle plant, and the same code where it can be
-//! shared (`settings`, `boundary`, `forcing`, the Jacobian read-back): zero joint damping,
-//! one solver iteration per engine step with thrust and moment re-applied along the body
-//! axes before each one, velocities read as `body_jacobian · q̇`.
+//! The same practices as the single vehicle, by the same code: one tree builder
+//! (`tree`), one state write and read-back, one plant (`EnginePlant`): zero joint
+//! damping, one solver iteration per engine step with thrust and moment re-applied along
+//! the body axes before each one, velocities read as `body_jacobian · q̇`.
 //!
 //! One concept per file:
 //! - `build`: the multibody tree of a [`PayloadAssembly`](slung_models::PayloadAssembly);
 //! - `state`: an [`AssemblyState`](slung_plant::AssemblyState) written into the joint
 //!   coordinates, and read back;
 //! - `energy`: the engine's own mechanical energy and body points;
-//! - `plant`: [`RapierAssemblyPlant`], behind the one [`Plant`](slung_plant::Plant) trait.
+//! - `plant`: [`RapierAssemblyPlant`], the engine plant over this tree.
 
 mod build;
 mod energy;

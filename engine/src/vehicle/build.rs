@@ -16,18 +16,11 @@ use crate::{mass, EngineOptions};
 
 /// Where the vehicle lives in the rapier world.
 #[derive(Clone, Debug)]
-pub(crate) struct Vehicle {
+pub struct VehicleTree {
     /// The quadrotor: the root of the multibody (or the only body).
     pub root: TreeBody,
     /// The cable links, vehicle to payload.
     pub links: Vec<TreeBody>,
-}
-
-impl Vehicle {
-    /// Every body, the quadrotor first, then the links (vehicle → payload).
-    pub fn bodies(&self) -> impl Iterator<Item = &TreeBody> {
-        std::iter::once(&self.root).chain(&self.links)
-    }
 }
 
 /// A rapier world holding `model`, every body at the origin at rest (the initial state
@@ -35,7 +28,7 @@ impl Vehicle {
 pub(crate) fn build(
     model: &VehicleModel,
     options: &EngineOptions,
-) -> Result<(PhysicsWorld, Vehicle), PlantError> {
+) -> Result<(PhysicsWorld, VehicleTree), PlantError> {
     let mut world = tree::world();
     let q = &model.quadrotor;
     let root = tree::insert(&mut world, mass::quadrotor(q), &q.name);
@@ -48,7 +41,7 @@ pub(crate) fn build(
         LinkOrigin::VehicleEnd,
         options.link_inertia,
     )?;
-    let mut vehicle = Vehicle { root, links };
+    let mut vehicle = VehicleTree { root, links };
     tree::number(
         &world,
         std::iter::once(&mut vehicle.root).chain(&mut vehicle.links),

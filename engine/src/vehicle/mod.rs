@@ -5,10 +5,13 @@
 //! - `build`: the tree of a [`VehicleModel`](slung_models::VehicleModel);
 //! - `state`: a [`State`](slung_plant::State) written into the joint coordinates, and
 //!   read back;
-//! - `points`: where the engine has the quadrotor, the joints and the point masses.
+//! - `points`: where the engine has the quadrotor, the joints and the point masses;
+//! - `plant`: [`RapierPlant`], the engine plant over this tree.
 
-pub(crate) mod build;
-pub(crate) mod points;
-pub(crate) mod state;
+mod build;
+mod plant;
+mod points;
+mod state;
 
+pub use plant::RapierPlant;
 pub use points::BodyPoints;

@@ -6,7 +6,7 @@ use slung_geometry::Vec3;
 use slung_models::VehicleModel;
 use slung_plant::PlantError;
 
-use super::build::Vehicle;
+use super::build::VehicleTree;
 use crate::boundary::vector_from_engine;
 use crate::link_frame::LinkOrigin;
 use crate::readback::link_pose;
@@ -28,7 +28,7 @@ pub struct BodyPoints {
 /// The points of [`BodyPoints`].
 pub(crate) fn points(
     world: &PhysicsWorld,
-    vehicle: &Vehicle,
+    vehicle: &VehicleTree,
     model: &VehicleModel,
 ) -> Result<BodyPoints, PlantError> {
     let lost = || tree::lost(&vehicle.root);

@@ -7,7 +7,7 @@
 use rapier3d_f64::pipeline::PhysicsWorld;
 use slung_plant::{PlantError, State};
 
-use super::build::Vehicle;
+use super::build::VehicleTree;
 use crate::initial_state::{self, BodyMotion};
 use crate::readback::{link_state, plain_body_state, rigid_body_state};
 use crate::tree;
@@ -15,7 +15,7 @@ use crate::tree;
 /// Puts `vehicle` in `state`. Call once, on a freshly built world.
 pub(crate) fn write(
     world: &mut PhysicsWorld,
-    vehicle: &Vehicle,
+    vehicle: &VehicleTree,
     state: &State,
 ) -> Result<(), PlantError> {
     let cable = vehicle
@@ -28,7 +28,11 @@ pub(crate) fn write(
 }
 
 /// The state of `vehicle` at time `t`.
-pub(crate) fn read(world: &PhysicsWorld, vehicle: &Vehicle, t: f64) -> Result<State, PlantError> {
+pub(crate) fn read(
+    world: &PhysicsWorld,
+    vehicle: &VehicleTree,
+    t: f64,
+) -> Result<State, PlantError> {
     let Some(mb) = vehicle.root.multibody(world) else {
         return Ok(State {
             t,
