@@ -30,17 +30,17 @@ pub struct AssemblyPoints {
 
 pub(crate) fn points(
     world: &PhysicsWorld,
-    bodies: &AssemblyTree,
+    assembly: &AssemblyTree,
     model: &PayloadAssembly,
 ) -> Result<AssemblyPoints, PlantError> {
-    let lost = || tree::lost(&bodies.payload);
-    let mb = bodies.payload.multibody(world).ok_or_else(lost)?;
+    let lost = || tree::lost(&assembly.payload);
+    let mb = assembly.payload.multibody(world).ok_or_else(lost)?;
     let origin = |id: usize| -> Result<Vec3, PlantError> {
         Ok(vector_from_engine(link_pose(mb, id, lost)?.translation))
     };
-    let mut links = Vec::with_capacity(bodies.carriers.len());
-    let mut vehicles = Vec::with_capacity(bodies.carriers.len());
-    for (cb, c) in bodies.carriers.iter().zip(&model.carriers) {
+    let mut links = Vec::with_capacity(assembly.carriers.len());
+    let mut vehicles = Vec::with_capacity(assembly.carriers.len());
+    for (cb, c) in assembly.carriers.iter().zip(&model.carriers) {
         vehicles.push(origin(cb.vehicle.id)?);
         let mut cable = Vec::with_capacity(cb.links.len());
         for (lb, l) in cb.links.iter().zip(&c.cable) {
@@ -52,7 +52,7 @@ pub(crate) fn points(
         links.push(cable);
     }
     Ok(AssemblyPoints {
-        payload: origin(bodies.payload.id)?,
+        payload: origin(assembly.payload.id)?,
         vehicles,
         links,
     })
@@ -63,12 +63,12 @@ pub(crate) fn points(
 /// gravitational potential −m g e₃ · x of every centre of mass (thesis frame, e₃ down).
 pub(crate) fn mechanical_energy(
     world: &PhysicsWorld,
-    bodies: &AssemblyTree,
+    assembly: &AssemblyTree,
     model: &PayloadAssembly,
     link_inertia: f64,
 ) -> Result<f64, PlantError> {
-    let lost = || tree::lost(&bodies.payload);
-    let mb = bodies.payload.multibody(world).ok_or_else(lost)?;
+    let lost = || tree::lost(&assembly.payload);
+    let mb = assembly.payload.multibody(world).ok_or_else(lost)?;
     let potential = |m: f64, x: &Vec3| -m * GRAVITY * x.z;
     // A rigid body whose frame origin is its centre of mass: ½ m v² + ½ Ω·JΩ + V.
     let rigid = |id: usize, m: f64, j: &slung_geometry::Mat3| -> Result<f64, PlantError> {
@@ -79,8 +79,8 @@ pub(crate) fn mechanical_energy(
         Ok(0.5 * m * lin.length_squared() + 0.5 * omega.dot(&(j * omega)) + potential(m, &x))
     };
     let p = &model.payload;
-    let mut e = rigid(bodies.payload.id, p.mass, &p.inertia)?;
-    for (cb, c) in bodies.carriers.iter().zip(&model.carriers) {
+    let mut e = rigid(assembly.payload.id, p.mass, &p.inertia)?;
+    for (cb, c) in assembly.carriers.iter().zip(&model.carriers) {
         let q = &c.quadrotor;
         e += rigid(cb.vehicle.id, q.mass, &q.inertia)?;
         for (lb, l) in cb.links.iter().zip(&c.cable) {
