@@ -8,11 +8,12 @@ use slung_geometry::Vec3;
 use slung_models::{PayloadAssembly, GRAVITY};
 use slung_plant::PlantError;
 
-use super::build::AssemblyBodies;
-use super::mass::link_center_of_mass;
+use super::build::AssemblyTree;
 use crate::boundary::{rotation_from_engine, vector_from_engine};
-use crate::mass::{link_principal_inertia, LINK_AXIS};
-use crate::readback::link_twist;
+use crate::link_frame::{LinkOrigin, LINK_AXIS};
+use crate::mass::link_principal_inertia;
+use crate::readback::{link_pose, link_twist};
+use crate::tree;
 
 /// Points of the engine bodies as rapier places them, thesis frame, m. They come from the
 /// engine's poses rather than from x₀ + R₀ρᵢ − Σ l q, so they show whether the joints
@@ -29,29 +30,29 @@ pub struct AssemblyPoints {
 
 pub(crate) fn points(
     world: &PhysicsWorld,
-    bodies: &AssemblyBodies,
+    assembly: &AssemblyTree,
     model: &PayloadAssembly,
 ) -> Result<AssemblyPoints, PlantError> {
-    let lost = || bodies.lost();
-    let mb = bodies.multibody(world).ok_or_else(lost)?;
+    let lost = || tree::lost(&assembly.payload);
+    let mb = assembly.payload.multibody(world).ok_or_else(lost)?;
     let origin = |id: usize| -> Result<Vec3, PlantError> {
-        Ok(vector_from_engine(link_twist(mb, id, lost)?.0.translation))
+        Ok(vector_from_engine(link_pose(mb, id, lost)?.translation))
     };
-    let mut links = Vec::with_capacity(bodies.carriers.len());
-    let mut vehicles = Vec::with_capacity(bodies.carriers.len());
-    for (cb, c) in bodies.carriers.iter().zip(&model.carriers) {
+    let mut links = Vec::with_capacity(assembly.carriers.len());
+    let mut vehicles = Vec::with_capacity(assembly.carriers.len());
+    for (cb, c) in assembly.carriers.iter().zip(&model.carriers) {
         vehicles.push(origin(cb.vehicle.id)?);
         let mut cable = Vec::with_capacity(cb.links.len());
         for (lb, l) in cb.links.iter().zip(&c.cable) {
-            let (pose, _, _) = link_twist(mb, lb.id, lost)?;
+            let pose = link_pose(mb, lb.id, lost)?;
             cable.push(vector_from_engine(
-                pose.transform_point(link_center_of_mass(l)),
+                pose.transform_point(LinkOrigin::PayloadEnd.center_of_mass(l)),
             ));
         }
         links.push(cable);
     }
     Ok(AssemblyPoints {
-        payload: origin(bodies.payload.id)?,
+        payload: origin(assembly.payload.id)?,
         vehicles,
         links,
     })
@@ -62,12 +63,12 @@ pub(crate) fn points(
 /// gravitational potential −m g e₃ · x of every centre of mass (thesis frame, e₃ down).
 pub(crate) fn mechanical_energy(
     world: &PhysicsWorld,
-    bodies: &AssemblyBodies,
+    assembly: &AssemblyTree,
     model: &PayloadAssembly,
     link_inertia: f64,
 ) -> Result<f64, PlantError> {
-    let lost = || bodies.lost();
-    let mb = bodies.multibody(world).ok_or_else(lost)?;
+    let lost = || tree::lost(&assembly.payload);
+    let mb = assembly.payload.multibody(world).ok_or_else(lost)?;
     let potential = |m: f64, x: &Vec3| -m * GRAVITY * x.z;
     // A rigid body whose frame origin is its centre of mass: ½ m v² + ½ Ω·JΩ + V.
     let rigid = |id: usize, m: f64, j: &slung_geometry::Mat3| -> Result<f64, PlantError> {
@@ -78,8 +79,8 @@ pub(crate) fn mechanical_energy(
         Ok(0.5 * m * lin.length_squared() + 0.5 * omega.dot(&(j * omega)) + potential(m, &x))
     };
     let p = &model.payload;
-    let mut e = rigid(bodies.payload.id, p.mass, &p.inertia)?;
-    for (cb, c) in bodies.carriers.iter().zip(&model.carriers) {
+    let mut e = rigid(assembly.payload.id, p.mass, &p.inertia)?;
+    for (cb, c) in assembly.carriers.iter().zip(&model.carriers) {
         let q = &c.quadrotor;
         e += rigid(cb.vehicle.id, q.mass, &q.inertia)?;
         for (lb, l) in cb.links.iter().zip(&c.cable) {
@@ -89,7 +90,8 @@ pub(crate) fn mechanical_energy(
             let j = link_principal_inertia(l, link_inertia);
             let spin = ang.dot(axis);
             let swing = ang - axis * spin;
-            let x = vector_from_engine(pose.transform_point(link_center_of_mass(l)));
+            let x =
+                vector_from_engine(pose.transform_point(LinkOrigin::PayloadEnd.center_of_mass(l)));
             e += 0.5 * l.mass * lin.length_squared()
                 + 0.5 * (j.x * swing.length_squared() + j.z * spin * spin)
                 + potential(l.mass, &x);
