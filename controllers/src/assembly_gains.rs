@@ -9,7 +9,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::assembly_linearization::AssemblyLinearization;
 use crate::gain_design::{
-    is_hurwitz, lqr, pbh_test, spectral_abscissa, Controllability, DesignError, Lqr,
+    is_hurwitz, lqr, pbh_matrix, pbh_test, spectral_abscissa, Controllability, DesignError, Lqr,
 };
 
 /// The largest acceptable excursion of each quantity, for Bryson's rule
@@ -227,22 +227,11 @@ pub fn uncontrollable_modes(
         }
     }
     let n = a.nrows();
-    let m = bu.ncols();
     let scale = (a.norm_squared() + bu.norm_squared()).sqrt();
     let mut out = Vec::new();
     for c in clusters {
         let lambda = c.iter().sum::<Complex<f64>>() / c.len() as f64;
-        let mut h = DMatrix::<Complex<f64>>::zeros(n, n + m);
-        for i in 0..n {
-            for j in 0..n {
-                h[(i, j)] = Complex::new(a[(i, j)], 0.0);
-            }
-            h[(i, i)] -= lambda;
-            for j in 0..m {
-                h[(i, n + j)] = Complex::new(bu[(i, j)], 0.0);
-            }
-        }
-        let svd = h.svd(true, false);
+        let svd = pbh_matrix(&a, &bu, lambda).svd(true, false);
         let u = svd.u.expect("requested");
         for (k, s) in svd.singular_values.iter().enumerate() {
             if *s <= rel_tol * scale {

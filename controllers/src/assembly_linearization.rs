@@ -48,15 +48,13 @@
 //! the payload is then described by the direction R₀a, as the thesis describes a rod by
 //! q₀ ∈ S².
 
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x2};
+use nalgebra::{DMatrix, DVector, Matrix3};
 use slung_geometry::{hat, vee, Mat3, Vec3};
 use slung_models::{PayloadAssembly, GRAVITY};
 use slung_plant::AssemblyState;
 
-/// C = [e₁ e₂].
-fn c_matrix() -> Matrix3x2<f64> {
-    Matrix3x2::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0)
-}
+use crate::linearization::tangent_basis;
+use crate::second_order;
 
 /// sym(A) = (A + Aᵀ)/2.
 fn sym(a: &Mat3) -> Mat3 {
@@ -213,7 +211,7 @@ impl AssemblyLinearization {
         let dim = 6 + 2 * nl;
         let e3 = Vec3::z();
         let e3h = hat(&e3);
-        let c = c_matrix();
+        let c = tangent_basis();
         let e3c = e3h * c; // ê₃C
         let mut m = DMatrix::<f64>::zeros(dim, dim);
         let mut g = DMatrix::<f64>::zeros(dim, dim);
@@ -314,10 +312,7 @@ impl AssemblyLinearization {
         let g = t.transpose() * &g * &t;
         let g = (&g + g.transpose()) * 0.5;
         let b = t.transpose() * &b;
-        let m_inv = m
-            .clone()
-            .cholesky()
-            .map(|c| c.inverse())
+        let m_inv = second_order::mass_inverse(&m)
             .ok_or("the linearised mass matrix is not positive definite")?;
         Ok(Self {
             links,
@@ -352,31 +347,14 @@ impl AssemblyLinearization {
     }
 
     /// The open loop ż₁ = A z₁ + B_u δu on z₁ = (𝐱, 𝐱̇): A = [0, I; −𝐌⁻¹𝐆, 0],
-    /// B_u = [0; 𝐌⁻¹𝐁].
+    /// B_u = [0; 𝐌⁻¹𝐁] (module `second_order`).
     pub fn state_space(&self) -> (DMatrix<f64>, DMatrix<f64>) {
-        let d = self.dim();
-        let mut a = DMatrix::<f64>::zeros(2 * d, 2 * d);
-        a.view_mut((0, d), (d, d))
-            .copy_from(&DMatrix::identity(d, d));
-        a.view_mut((d, 0), (d, d))
-            .copy_from(&(-&self.m_inv * &self.g));
-        let mut bu = DMatrix::<f64>::zeros(2 * d, self.b.ncols());
-        bu.view_mut((d, 0), (d, self.b.ncols()))
-            .copy_from(&(&self.m_inv * &self.b));
-        (a, bu)
+        second_order::open_loop(&self.m_inv, &self.g, &self.b)
     }
 
     /// 𝔸 = [0, I; −𝐌⁻¹(𝐆 + 𝐁K_x), −𝐌⁻¹𝐁K_ẋ]: the closed loop under δu = −K_x𝐱 − K_ẋ𝐱̇.
     pub fn closed_loop(&self, kx: &DMatrix<f64>, kxdot: &DMatrix<f64>) -> DMatrix<f64> {
-        let d = self.dim();
-        let mut a = DMatrix::<f64>::zeros(2 * d, 2 * d);
-        a.view_mut((0, d), (d, d))
-            .copy_from(&DMatrix::identity(d, d));
-        a.view_mut((d, 0), (d, d))
-            .copy_from(&(-&self.m_inv * (&self.g + &self.b * kx)));
-        a.view_mut((d, d), (d, d))
-            .copy_from(&(-&self.m_inv * &self.b * kxdot));
-        a
+        second_order::closed_loop(&self.m_inv, &self.g, &self.b, kx, kxdot)
     }
 
     /// The coordinates (𝐱, 𝐱̇) of a measured state about the payload set point `x0_d`,

@@ -12,7 +12,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3x2};
 
 use crate::gain_design::{lqr, DesignError, Lqr};
-use crate::linearization::{deflection_map, CableLinearization};
+use crate::linearization::{deflection_map, tangent_basis, CableLinearization};
 
 /// The 3×2 block Π that maps a link coordinate Cᵀξᵢ into a force.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,7 +41,7 @@ impl LinkBlock {
 
     /// Π.
     pub fn matrix(&self) -> Matrix3x2<f64> {
-        let c = Matrix3x2::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+        let c = tangent_basis();
         match self {
             LinkBlock::Printed => c,
             LinkBlock::NegatedPrinted => -c,

@@ -21,6 +21,8 @@ use slung_geometry::{hat, Vec3};
 use slung_models::{VehicleModel, GRAVITY};
 use slung_plant::State;
 
+use crate::second_order;
+
 /// 𝐌, 𝐆, 𝐁 of Prop. 3.2 for one vehicle, with the first-order forms built on them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CableLinearization {
@@ -38,10 +40,15 @@ pub struct CableLinearization {
     pub m_inv: DMatrix<f64>,
 }
 
+/// C = [e₁ e₂]: a link's coordinate Cᵀξ is the horizontal part of its small rotation ξ
+/// about the hanging direction e₃ (ξ ⊥ e₃), in both chapters' linearisations.
+pub fn tangent_basis() -> Matrix3x2<f64> {
+    Matrix3x2::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0)
+}
+
 /// −ê₃C = [[0, 1], [−1, 0], [0, 0]]: maps Cᵀξ to the deflection δq = ξ × e₃.
 pub fn deflection_map() -> Matrix3x2<f64> {
-    let c = Matrix3x2::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);
-    -hat(&Vec3::z()) * c
+    -hat(&Vec3::z()) * tangent_basis()
 }
 
 impl CableLinearization {
@@ -91,10 +98,7 @@ impl CableLinearization {
         for k in 0..3 {
             b[(k, k)] = 1.0;
         }
-        let m_inv = m
-            .clone()
-            .cholesky()
-            .map(|c| c.inverse())
+        let m_inv = second_order::mass_inverse(&m)
             .unwrap_or_else(|| DMatrix::from_element(dim, dim, f64::NAN));
         Self {
             n,
@@ -112,39 +116,19 @@ impl CableLinearization {
     }
 
     /// The open loop ż₁ = A z₁ + B_u δu on z₁ = (𝐱, 𝐱̇): A = [0, I; −𝐌⁻¹𝐆, 0],
-    /// B_u = [0; 𝐌⁻¹𝐁].
+    /// B_u = [0; 𝐌⁻¹𝐁] (module `second_order`).
     pub fn state_space(&self) -> (DMatrix<f64>, DMatrix<f64>) {
-        let d = self.dim();
-        let mut a = DMatrix::<f64>::zeros(2 * d, 2 * d);
-        a.view_mut((0, d), (d, d))
-            .copy_from(&DMatrix::identity(d, d));
-        a.view_mut((d, 0), (d, d))
-            .copy_from(&(-&self.m_inv * &self.g));
-        let mut bu = DMatrix::<f64>::zeros(2 * d, 3);
-        bu.view_mut((d, 0), (d, 3))
-            .copy_from(&(&self.m_inv * &self.b));
-        (a, bu)
+        second_order::open_loop(&self.m_inv, &self.g, &self.b)
     }
 
     /// 𝔹 = [0; 𝐌⁻¹] ∈ ℝ^{(4n+6)×(2n+3)}, the input matrix of generalised forces.
     pub fn force_input(&self) -> DMatrix<f64> {
-        let d = self.dim();
-        let mut bb = DMatrix::<f64>::zeros(2 * d, d);
-        bb.view_mut((d, 0), (d, d)).copy_from(&self.m_inv);
-        bb
+        second_order::force_input(&self.m_inv)
     }
 
     /// 𝔸 = [0, I; −𝐌⁻¹(𝐆 + 𝐁K_x), −𝐌⁻¹𝐁K_ẋ]: the closed loop under δu = −K_x𝐱 − K_ẋ𝐱̇.
     pub fn closed_loop(&self, kx: &DMatrix<f64>, kxdot: &DMatrix<f64>) -> DMatrix<f64> {
-        let d = self.dim();
-        let mut a = DMatrix::<f64>::zeros(2 * d, 2 * d);
-        a.view_mut((0, d), (d, d))
-            .copy_from(&DMatrix::identity(d, d));
-        a.view_mut((d, 0), (d, d))
-            .copy_from(&(-&self.m_inv * (&self.g + &self.b * kx)));
-        a.view_mut((d, d), (d, d))
-            .copy_from(&(-&self.m_inv * &self.b * kxdot));
-        a
+        second_order::closed_loop(&self.m_inv, &self.g, &self.b, kx, kxdot)
     }
 
     /// The coordinates z₁ = (𝐱, 𝐱̇) of a measured state about the hover point `x_d`, as the

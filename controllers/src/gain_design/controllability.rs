@@ -74,6 +74,29 @@ impl Controllability {
     }
 }
 
+/// The PBH matrix [A − λI, B] ∈ ℂ^{N×(N+M)}: λ is an uncontrollable eigenvalue of A
+/// exactly when it loses rank, and its left null vectors w (wᵀA = λwᵀ, wᵀB = 0) are the
+/// combinations of states no input moves.
+pub fn pbh_matrix(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    lambda: Complex<f64>,
+) -> DMatrix<Complex<f64>> {
+    let n = a.nrows();
+    let m = b.ncols();
+    let mut h = DMatrix::<Complex<f64>>::zeros(n, n + m);
+    for i in 0..n {
+        for j in 0..n {
+            h[(i, j)] = Complex::new(a[(i, j)], 0.0);
+        }
+        h[(i, i)] -= lambda;
+        for j in 0..m {
+            h[(i, n + j)] = Complex::new(b[(i, j)], 0.0);
+        }
+    }
+    h
+}
+
 /// The PBH test with relative tolerance `rel_tol` (1e-9 is a sensible default).
 pub fn pbh_test(
     a: &DMatrix<f64>,
@@ -88,24 +111,13 @@ pub fn pbh_test(
             b.shape()
         )));
     }
-    let m = b.ncols();
     let scale = (a.norm_squared() + b.norm_squared())
         .sqrt()
         .max(f64::MIN_POSITIVE);
     let eig = a.complex_eigenvalues();
     let mut out = Vec::with_capacity(n);
     for lambda in eig.iter() {
-        let mut h = DMatrix::<Complex<f64>>::zeros(n, n + m);
-        for i in 0..n {
-            for j in 0..n {
-                h[(i, j)] = Complex::new(a[(i, j)], 0.0);
-            }
-            h[(i, i)] -= lambda;
-            for j in 0..m {
-                h[(i, n + j)] = Complex::new(b[(i, j)], 0.0);
-            }
-        }
-        let s = h.singular_values();
+        let s = pbh_matrix(a, b, *lambda).singular_values();
         let smin = s.iter().copied().fold(f64::INFINITY, f64::min);
         out.push(PbhEigenvalue {
             lambda: *lambda,

@@ -10,7 +10,7 @@ mod lyapunov;
 mod riccati;
 
 pub use controllability::{
-    controllability_matrix, kalman_rank, pbh_test, Controllability, PbhEigenvalue,
+    controllability_matrix, kalman_rank, pbh_matrix, pbh_test, Controllability, PbhEigenvalue,
 };
 pub use lyapunov::{lyapunov, lyapunov_residual, sylvester_quasi_triangular};
 pub use riccati::{care, care_residual, lqr, Lqr, RiccatiOptions};
