@@ -13,6 +13,7 @@ mod chain_recursive;
 mod chain_tension;
 mod energy;
 mod lie_rk4;
+mod manifold_plant;
 mod rates;
 mod rkmk4;
 mod sphere;

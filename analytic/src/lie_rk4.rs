@@ -4,11 +4,27 @@
 
 use std::convert::Infallible;
 
-use slung_geometry::{dexp_inv, exp_s2, exp_so3, Vec3};
+use slung_geometry::{dexp_inv, exp_s2, exp_so3, Mat3, Vec3};
 use slung_plant::{Input, LinkState, State};
 
-use crate::rkmk4::{LieGroupState, Rkmk4};
+use crate::rkmk4::{LieGroupState, Rkmk4, So3Maps};
 use crate::{Rates, VectorField};
+
+/// The closed-form maps of `slung_geometry`: this plant's accuracy reference.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ClosedForm;
+
+impl So3Maps for ClosedForm {
+    fn exp_so3(u: &Vec3) -> Mat3 {
+        exp_so3(u)
+    }
+    fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3 {
+        exp_s2(u, q)
+    }
+    fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
+        dexp_inv(u, w)
+    }
+}
 
 /// The RKMK4 stepper with its stage buffers (allocated once per plant).
 #[derive(Clone, Debug)]
@@ -17,8 +33,7 @@ pub struct LieRk4(Rkmk4<State>);
 impl LieRk4 {
     /// A stepper for states with as many links as `template`.
     pub fn new(template: &State) -> Self {
-        let rates = Rates::with_links(template.links.len());
-        Self(Rkmk4::new(template, rates, ()))
+        Self(stepper(template))
     }
 
     /// Advances `state` by `h` under `input`; returns the work done by the inputs and
@@ -35,6 +50,11 @@ impl LieRk4 {
             Err(never) => match never {},
         }
     }
+}
+
+/// The RKMK4 stepper of states with as many links as `template`.
+pub(crate) fn stepper(template: &State) -> Rkmk4<State> {
+    Rkmk4::new(template, Rates::with_links(template.links.len()), ())
 }
 
 impl LieGroupState for State {
@@ -65,41 +85,23 @@ impl LieGroupState for State {
     }
 
     fn to_algebra(k: &Rates, scale: f64, out: &mut Rates) {
-        out.r_generator = dexp_inv(&(-k.r_generator * scale), &out.r_generator);
-        for i in 0..out.q_generator.len() {
-            out.q_generator[i] = dexp_inv(&(k.q_generator[i] * scale), &out.q_generator[i]);
-        }
+        out.correct_by_dexp_inv::<ClosedForm>(k, scale);
     }
 
     fn apply(&self, k: &Rates, scale: f64, out: &mut State) {
-        out.body.x = self.body.x + k.x_dot * scale;
-        out.body.v = self.body.v + k.v_dot * scale;
-        out.body.r = self.body.r * exp_so3(&(k.r_generator * scale));
-        out.body.omega = self.body.omega + k.omega_dot * scale;
+        k.move_body::<ClosedForm>(&self.body, scale, &mut out.body);
         debug_assert_eq!(out.links.len(), self.links.len());
         for i in 0..self.links.len() {
-            out.links[i].q = exp_s2(&(k.q_generator[i] * scale), &self.links[i].q);
-            out.links[i].omega = self.links[i].omega + k.link_omega_dot[i] * scale;
+            k.move_link::<ClosedForm>(i, &self.links[i], scale, &mut out.links[i]);
         }
     }
 
     fn components(r: &Rates) -> impl Iterator<Item = &Vec3> {
-        [&r.x_dot, &r.v_dot, &r.r_generator, &r.omega_dot]
-            .into_iter()
-            .chain(&r.q_generator)
-            .chain(&r.link_omega_dot)
+        r.components()
     }
 
     fn components_mut(r: &mut Rates) -> impl Iterator<Item = &mut Vec3> {
-        [
-            &mut r.x_dot,
-            &mut r.v_dot,
-            &mut r.r_generator,
-            &mut r.omega_dot,
-        ]
-        .into_iter()
-        .chain(&mut r.q_generator)
-        .chain(&mut r.link_omega_dot)
+        r.components_mut()
     }
 
     fn power(r: &Rates) -> f64 {

@@ -1,12 +1,15 @@
-//! The analytic plant: the vector field of [`VectorField`] integrated by [`LieRk4`].
+//! The analytic plant of Ch. 2–3: the vector field of [`VectorField`] integrated by RKMK4
+//! ([`LieRk4`](crate::LieRk4)).
+
+use std::convert::Infallible;
 
 use slung_geometry::{orthogonality_error, unit_norm_error};
 use slung_models::{System, VehicleModel};
-use slung_plant::{
-    check_step, Disturbance, Input, Plant, PlantError, Regressor, State, SystemState,
-};
+use slung_plant::{Disturbance, Input, Plant, PlantError, Regressor, State, SystemState};
 
-use crate::{mechanical_energy, LieRk4, VectorField};
+use crate::lie_rk4::stepper;
+use crate::manifold_plant::{check_substeps, ManifoldPlant, PlantState, INITIAL_STATE_TOLERANCE};
+use crate::{mechanical_energy, VectorField};
 
 /// How the coupled translational equations are solved at each evaluation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -49,20 +52,13 @@ impl Default for AnalyticOptions {
     }
 }
 
-/// Tolerance on the initial state's distance from the manifold.
-const INITIAL_STATE_TOLERANCE: f64 = 1e-9;
-
 /// The analytic plant `quadrotor` (no cable links: Ch. 2, EL1–EL4) or `quadrotor_cable`
-/// (n ≥ 1 links: Ch. 3, Prop. 3.1).
+/// (n ≥ 1 links: Ch. 3, Prop. 3.1): [`VectorField`] integrated by RKMK4 on the shared
+/// core of both analytic plants (module `manifold_plant`).
 #[derive(Clone, Debug)]
 pub struct AnalyticPlant {
-    /// The model as the plant interface reports it (the field keeps its own copy).
-    system: System,
-    field: VectorField,
-    integrator: LieRk4,
-    state: State,
+    core: ManifoldPlant<State>,
     options: AnalyticOptions,
-    work: f64,
 }
 
 impl AnalyticPlant {
@@ -78,42 +74,23 @@ impl AnalyticPlant {
             return Err(PlantError::Unsupported(why));
         }
         initial.check(&model, INITIAL_STATE_TOLERANCE)?;
-        if options.substeps == 0 {
-            return Err(PlantError::Input("substeps must be at least 1".into()));
-        }
-        for (name, w, theta) in [
-            ("x", &disturbance.regressor_x, &disturbance.theta_x),
-            ("R", &disturbance.regressor_r, &disturbance.theta_r),
-        ] {
-            let cols = match w {
-                Regressor::Identity => 3,
-                Regressor::Custom(f) => f(&initial).ncols(),
-            };
-            if theta.len() != cols {
-                return Err(PlantError::Input(format!(
-                    "disturbance θ_{name} has {} entries but W_{name} has {cols} columns",
-                    theta.len()
-                )));
-            }
-            if theta.iter().any(|v| !v.is_finite()) {
-                return Err(PlantError::Input(format!(
-                    "disturbance θ_{name} has a non-finite entry"
-                )));
-            }
-        }
+        check_substeps(options.substeps)?;
+        check_disturbance(&disturbance, &initial)?;
         Ok(Self {
-            system: System::Vehicle(model.clone()),
-            integrator: LieRk4::new(&initial),
-            field: VectorField::new(model, disturbance, options.solver),
-            state: initial,
+            core: ManifoldPlant::new(
+                System::Vehicle(model.clone()),
+                VectorField::new(model, disturbance, options.solver),
+                stepper(&initial),
+                initial,
+                options.substeps,
+            ),
             options,
-            work: 0.0,
         })
     }
 
     /// The thesis name of this plant: `quadrotor` or `quadrotor_cable`.
     pub fn kind(&self) -> &'static str {
-        if self.field.model().link_count() == 0 {
+        if self.core.field.model().link_count() == 0 {
             "quadrotor"
         } else {
             "quadrotor_cable"
@@ -122,32 +99,78 @@ impl AnalyticPlant {
 
     /// The state without copying it.
     pub fn state_ref(&self) -> &State {
-        &self.state
+        &self.core.state
     }
 
     /// The current state in the Ch. 2–3 coordinates (a copy).
     pub fn vehicle_state(&self) -> State {
-        self.state.clone()
+        self.core.state.clone()
     }
 
     /// The vector field (for linearisations and tests).
     pub fn field_mut(&mut self) -> &mut VectorField {
-        &mut self.field
+        &mut self.core.field
     }
 
     /// Work done on the vehicle by thrust, moment and disturbances since the start, J.
     pub fn work(&self) -> f64 {
-        self.work
+        self.core.work
     }
 
     /// Mechanical energy T + V now, J.
     pub fn energy(&self) -> f64 {
-        mechanical_energy(self.field.model(), &self.state)
+        mechanical_energy(self.core.field.model(), &self.core.state)
     }
 
     /// The options.
     pub fn options(&self) -> AnalyticOptions {
         self.options
+    }
+}
+
+/// Checks that each disturbance parameter θ (of Δ_x = W_xθ_x and Δ_R = W_Rθ_R, thesis
+/// §2.3) is finite and has one entry per column of its regressor W (evaluated at the
+/// initial state for a custom one).
+fn check_disturbance(disturbance: &Disturbance, initial: &State) -> Result<(), PlantError> {
+    for (name, w, theta) in [
+        ("x", &disturbance.regressor_x, &disturbance.theta_x),
+        ("R", &disturbance.regressor_r, &disturbance.theta_r),
+    ] {
+        let cols = match w {
+            Regressor::Identity => 3,
+            Regressor::Custom(f) => f(initial).ncols(),
+        };
+        if theta.len() != cols {
+            return Err(PlantError::Input(format!(
+                "disturbance θ_{name} has {} entries but W_{name} has {cols} columns",
+                theta.len()
+            )));
+        }
+        if theta.iter().any(|v| !v.is_finite()) {
+            return Err(PlantError::Input(format!(
+                "disturbance θ_{name} has a non-finite entry"
+            )));
+        }
+    }
+    Ok(())
+}
+
+impl PlantState for State {
+    fn all_finite(&self) -> bool {
+        self.is_finite()
+    }
+
+    fn manifold_drift(&self) -> f64 {
+        orthogonality_error(&self.body.r).max(
+            self.links
+                .iter()
+                .map(|l| unit_norm_error(&l.q))
+                .fold(0.0, f64::max),
+        )
+    }
+
+    fn plant_error(never: Infallible) -> PlantError {
+        match never {}
     }
 }
 
@@ -157,51 +180,22 @@ impl Plant for AnalyticPlant {
     }
 
     fn model(&self) -> &System {
-        &self.system
+        &self.core.system
     }
 
     fn state(&self) -> SystemState {
-        SystemState::Vehicle(self.state.clone())
+        SystemState::Vehicle(self.core.state.clone())
     }
 
     fn read_state(&self, out: &mut SystemState) {
         match out {
-            SystemState::Vehicle(s) => s.clone_from(&self.state),
-            other => *other = SystemState::Vehicle(self.state.clone()),
+            SystemState::Vehicle(s) => s.clone_from(&self.core.state),
+            other => *other = SystemState::Vehicle(self.core.state.clone()),
         }
     }
 
     fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
-        check_step(&self.system, self.state.t, inputs, dt)?;
-        let input = &inputs[0];
-        let t0 = self.state.t;
-        let h = dt / self.options.substeps as f64;
-        for _ in 0..self.options.substeps {
-            self.work += self
-                .integrator
-                .step(&mut self.field, &mut self.state, input, h);
-        }
-        // Land exactly on t₀ + dt whatever the substep round-off.
-        self.state.t = t0 + dt;
-        if !self.state.is_finite() {
-            return Err(PlantError::Diverged {
-                t: self.state.t,
-                what: "a state component became NaN or infinite".into(),
-            });
-        }
-        let drift = orthogonality_error(&self.state.body.r).max(
-            self.state
-                .links
-                .iter()
-                .map(|l| unit_norm_error(&l.q))
-                .fold(0.0, f64::max),
-        );
-        if drift > 1e-6 {
-            return Err(PlantError::Diverged {
-                t: self.state.t,
-                what: format!("the state left the manifold by {drift:.3e}"),
-            });
-        }
-        Ok(())
+        self.core.check_step(inputs, dt)?;
+        self.core.advance(&inputs[0], dt)
     }
 }

@@ -1,7 +1,15 @@
 use slung_geometry::Vec3;
+use slung_plant::{LinkState, RigidBodyState};
+
+use crate::rkmk4::So3Maps;
 
 /// The time derivative of a [`State`](slung_plant::State), written as the Lie-algebra
 /// elements that move each manifold component: Ṙ = R Ω̂ (body), q̇ᵢ = ω̂ᵢ qᵢ (inertial).
+///
+/// The same rates describe the payload of an assembly with all its links (flat, in model
+/// order), which the assembly's state space extends by the vehicle attitudes: a rigid body
+/// on SE(3) with links on S² is one state space in both chapters, so its RKMK4 moves are
+/// written here once.
 #[derive(Clone, Debug, Default)]
 pub struct Rates {
     /// ẋ = v, m/s.
@@ -28,5 +36,62 @@ impl Rates {
             link_omega_dot: vec![Vec3::zeros(); n],
             ..Default::default()
         }
+    }
+
+    /// `self`, the rates at an RKMK4 stage with algebra coordinates u = scale·k, turned
+    /// into u̇ in place: dexp⁻¹_{−u} for the body-trivialised rotation, dexp⁻¹_u for each
+    /// link, the vector parts unchanged (docs/derivation-ch3.md §6).
+    pub(crate) fn correct_by_dexp_inv<M: So3Maps>(&mut self, k: &Rates, scale: f64) {
+        self.r_generator = M::rotation_rate(&k.r_generator, scale, &self.r_generator);
+        for i in 0..self.q_generator.len() {
+            self.q_generator[i] = M::direction_rate(&k.q_generator[i], scale, &self.q_generator[i]);
+        }
+    }
+
+    /// `out` = the rigid body `from` moved by the algebra coordinates u = scale·self:
+    /// x + u_x, v + u_v, R exp(û_R), Ω + u_Ω.
+    pub(crate) fn move_body<M: So3Maps>(
+        &self,
+        from: &RigidBodyState,
+        scale: f64,
+        out: &mut RigidBodyState,
+    ) {
+        out.x = from.x + self.x_dot * scale;
+        out.v = from.v + self.v_dot * scale;
+        out.r = M::move_rotation(&from.r, &self.r_generator, scale);
+        out.omega = from.omega + self.omega_dot * scale;
+    }
+
+    /// `out` = link `i` (`from`) moved by u = scale·self: exp(û_qᵢ) qᵢ, ωᵢ + u_ωᵢ.
+    pub(crate) fn move_link<M: So3Maps>(
+        &self,
+        i: usize,
+        from: &LinkState,
+        scale: f64,
+        out: &mut LinkState,
+    ) {
+        out.q = M::move_direction(&from.q, &self.q_generator[i], scale);
+        out.omega = from.omega + self.link_omega_dot[i] * scale;
+    }
+
+    /// Every vector component, in one fixed order (for the RK4 combination).
+    pub(crate) fn components(&self) -> impl Iterator<Item = &Vec3> {
+        [&self.x_dot, &self.v_dot, &self.r_generator, &self.omega_dot]
+            .into_iter()
+            .chain(&self.q_generator)
+            .chain(&self.link_omega_dot)
+    }
+
+    /// [`components`](Self::components), mutably, in the same order.
+    pub(crate) fn components_mut(&mut self) -> impl Iterator<Item = &mut Vec3> {
+        [
+            &mut self.x_dot,
+            &mut self.v_dot,
+            &mut self.r_generator,
+            &mut self.omega_dot,
+        ]
+        .into_iter()
+        .chain(&mut self.q_generator)
+        .chain(&mut self.link_omega_dot)
     }
 }

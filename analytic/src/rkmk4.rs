@@ -19,20 +19,55 @@
 //!
 //! [`LieGroupState`] is what a state space supplies: its rates, how they move a state
 //! (its own exponential maps), the dexp⁻¹ correction and the rate evaluation; [`Rkmk4`]
-//! is the rest, for all of them.
+//! is the rest, for all of them. [`So3Maps`] is the choice of exponentials: the closed
+//! forms of `slung_geometry` (Ch. 2–3) or their series (the assembly); the moves of one
+//! rotation and one link direction are written once on it.
 
-use slung_geometry::{project_tangent, Vec3};
+use std::fmt::Debug;
+
+use slung_geometry::{project_tangent, Mat3, Vec3};
 use slung_plant::LinkState;
+
+/// The maps of so(3) a state space is integrated with, and the RKMK4 moves built on them
+/// (the same for every rotation and every link direction, whichever maps they use).
+pub(crate) trait So3Maps {
+    /// exp: so(3) → SO(3), u ↦ exp(û).
+    fn exp_so3(u: &Vec3) -> Mat3;
+    /// The action of exp(û) on a direction q ∈ S².
+    fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3;
+    /// dexp⁻¹_u(w).
+    fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3;
+
+    /// A body-trivialised rotation moved by u = scale·k: R = R⁰ exp(û) (Ṙ = RΩ̂).
+    fn move_rotation(r: &Mat3, k: &Vec3, scale: f64) -> Mat3 {
+        r * Self::exp_so3(&(k * scale))
+    }
+
+    /// A link direction moved by u = scale·k: q = exp(û) q⁰ (q̇ = ω̂q, inertial generator).
+    fn move_direction(q: &Vec3, k: &Vec3, scale: f64) -> Vec3 {
+        Self::exp_s2(&(k * scale), q)
+    }
+
+    /// u̇ = dexp⁻¹_{−u}(Ω) of a body-trivialised rotation at u = scale·k, Ω its stage rate.
+    fn rotation_rate(k: &Vec3, scale: f64, omega: &Vec3) -> Vec3 {
+        Self::dexp_inv(&(-k * scale), omega)
+    }
+
+    /// u̇ = dexp⁻¹_u(ω) of a link direction at u = scale·k, ω its stage rate.
+    fn direction_rate(k: &Vec3, scale: f64, omega: &Vec3) -> Vec3 {
+        Self::dexp_inv(&(k * scale), omega)
+    }
+}
 
 /// A state space the RKMK4 step can integrate.
 pub(crate) trait LieGroupState: Clone {
     /// u̇ of every component (a rotation's or link's generator, a vector's derivative)
     /// and the power of the inputs and disturbances.
-    type Rates: Clone;
+    type Rates: Clone + Debug;
     /// What the rates are evaluated with (the caller's vector field).
     type Field;
     /// Buffers the evaluation needs besides the rates, owned by the stepper.
-    type Scratch;
+    type Scratch: Clone + Debug;
     /// The inputs, held over the step.
     type Input: ?Sized;
     /// Why an evaluation can fail.

@@ -2,13 +2,12 @@
 
 use slung_geometry::{orthogonality_error, unit_norm_error};
 use slung_models::{PayloadAssembly, System};
-use slung_plant::{
-    check_step, AssemblyDisturbance, AssemblyState, Input, Plant, PlantError, SystemState,
-};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant, PlantError, SystemState};
 
 use super::accelerations::{AssemblyField, AssemblySolver};
 use super::energy::assembly_mechanical_energy;
-use super::lie_rk4::AssemblyLieRk4;
+use super::lie_rk4::assembly_stepper;
+use crate::manifold_plant::{check_substeps, ManifoldPlant, PlantState, INITIAL_STATE_TOLERANCE};
 
 /// Options of the analytic assembly plant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,26 +29,15 @@ impl Default for AssemblyOptions {
     }
 }
 
-/// Tolerance on the initial state's distance from the manifold.
-const INITIAL_STATE_TOLERANCE: f64 = 1e-9;
-
-/// Largest distance from the manifold accepted after a step before the run is declared
-/// diverged (the integrator keeps it at round-off, ~1e-15).
-const MANIFOLD_DRIFT_LIMIT: f64 = 1e-6;
-
 /// The analytic plant `multi_quad_payload` (thesis Ch. 4, Prop. 4.1 as derived in
-/// docs/derivation-ch4.md).
+/// docs/derivation-ch4.md): the assembly's vector field integrated by RKMK4 on the shared
+/// core of both analytic plants (module `manifold_plant`).
 #[derive(Clone, Debug)]
 pub struct AssemblyAnalyticPlant {
-    /// The model as the plant interface reports it (the field keeps its own copy).
-    system: System,
-    field: AssemblyField,
-    integrator: AssemblyLieRk4,
-    state: AssemblyState,
+    core: ManifoldPlant<AssemblyState>,
     /// The state before the current step, restored when a step fails.
     backup: AssemblyState,
     options: AssemblyOptions,
-    work: f64,
 }
 
 impl AssemblyAnalyticPlant {
@@ -60,40 +48,41 @@ impl AssemblyAnalyticPlant {
         disturbance: AssemblyDisturbance,
         options: AssemblyOptions,
     ) -> Result<Self, PlantError> {
-        if options.substeps == 0 {
-            return Err(PlantError::Input("substeps must be at least 1".into()));
-        }
+        check_substeps(options.substeps)?;
         let field = AssemblyField::new(model, disturbance, options.solver)?;
         initial.check(&field.prepared.model, INITIAL_STATE_TOLERANCE)?;
+        let integrator = assembly_stepper(&field, &initial);
         Ok(Self {
-            system: System::Assembly(field.prepared.model.clone()),
-            integrator: AssemblyLieRk4::new(&field, &initial),
-            field,
             backup: initial.clone(),
-            state: initial,
+            core: ManifoldPlant::new(
+                System::Assembly(field.prepared.model.clone()),
+                field,
+                integrator,
+                initial,
+                options.substeps,
+            ),
             options,
-            work: 0.0,
         })
     }
 
     /// The state without copying it.
     pub fn state_ref(&self) -> &AssemblyState {
-        &self.state
+        &self.core.state
     }
 
     /// The current state in the Ch. 4 coordinates (a copy).
     pub fn assembly_state(&self) -> AssemblyState {
-        self.state.clone()
+        self.core.state.clone()
     }
 
     /// Work done by thrust, moments and disturbances since the start, J.
     pub fn work(&self) -> f64 {
-        self.work
+        self.core.work
     }
 
     /// Mechanical energy T + V now, J.
     pub fn energy(&self) -> f64 {
-        assembly_mechanical_energy(&self.field.prepared.model, &self.state)
+        assembly_mechanical_energy(&self.core.field.prepared.model, &self.core.state)
     }
 
     /// The options.
@@ -103,45 +92,33 @@ impl AssemblyAnalyticPlant {
 
     /// The disturbance.
     pub fn disturbance(&self) -> &AssemblyDisturbance {
-        &self.field.disturbance
+        &self.core.field.disturbance
     }
 
     /// True when the O(Σnᵢ) tension solve is in use (the thesis' point-mass cables).
     pub fn uses_structured_solve(&self) -> bool {
-        self.field.is_structured()
+        self.core.field.is_structured()
+    }
+}
+
+impl PlantState for AssemblyState {
+    fn all_finite(&self) -> bool {
+        self.is_finite()
     }
 
-    fn advance(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
-        let t0 = self.state.t;
-        let h = dt / self.options.substeps as f64;
-        for _ in 0..self.options.substeps {
-            self.work += self
-                .integrator
-                .step(&mut self.field, &mut self.state, inputs, h)?;
-        }
-        // Land exactly on t₀ + dt whatever the substep round-off.
-        self.state.t = t0 + dt;
-        if !self.state.is_finite() || !self.work.is_finite() {
-            return Err(PlantError::Diverged {
-                t: self.state.t,
-                what: "a state component became NaN or infinite".into(),
-            });
-        }
-        let s = &self.state;
-        let mut drift = orthogonality_error(&s.payload.r);
-        for c in &s.carriers {
+    fn manifold_drift(&self) -> f64 {
+        let mut drift = orthogonality_error(&self.payload.r);
+        for c in &self.carriers {
             drift = drift.max(orthogonality_error(&c.r));
             for l in &c.links {
                 drift = drift.max(unit_norm_error(&l.q));
             }
         }
-        if drift.is_nan() || drift > MANIFOLD_DRIFT_LIMIT {
-            return Err(PlantError::Diverged {
-                t: self.state.t,
-                what: format!("the state left the manifold by {drift:.3e}"),
-            });
-        }
-        Ok(())
+        drift
+    }
+
+    fn plant_error(e: PlantError) -> PlantError {
+        e
     }
 }
 
@@ -151,30 +128,31 @@ impl Plant for AssemblyAnalyticPlant {
     }
 
     fn model(&self) -> &System {
-        &self.system
+        &self.core.system
     }
 
     fn state(&self) -> SystemState {
-        SystemState::Assembly(self.state.clone())
+        SystemState::Assembly(self.core.state.clone())
     }
 
     fn read_state(&self, out: &mut SystemState) {
         match out {
-            SystemState::Assembly(s) => copy_state(s, &self.state),
-            other => *other = SystemState::Assembly(self.state.clone()),
+            SystemState::Assembly(s) => copy_state(s, &self.core.state),
+            other => *other = SystemState::Assembly(self.core.state.clone()),
         }
     }
 
     /// Advances by `dt` with `inputs[i]` held on vehicle i (zero-order hold). On any
-    /// error the state and the work are left as they were before the call.
+    /// error the state and the work are left as they were before the call (an
+    /// evaluation of the assembly can fail mid-step: a singular payload system).
     fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
-        check_step(&self.system, self.state.t, inputs, dt)?;
-        copy_state(&mut self.backup, &self.state);
-        let work = self.work;
-        let result = self.advance(inputs, dt);
+        self.core.check_step(inputs, dt)?;
+        copy_state(&mut self.backup, &self.core.state);
+        let work = self.core.work;
+        let result = self.core.advance(inputs, dt);
         if result.is_err() {
-            std::mem::swap(&mut self.state, &mut self.backup);
-            self.work = work;
+            std::mem::swap(&mut self.core.state, &mut self.backup);
+            self.core.work = work;
         }
         result
     }

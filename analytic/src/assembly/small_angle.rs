@@ -10,6 +10,28 @@
 
 use slung_geometry::{dexp_inv, exp_s2, exp_so3, hat, Mat3, Vec3};
 
+use crate::rkmk4::So3Maps;
+
+/// The maps of the assembly's integrator: these series below [`SERIES_LIMIT`], the closed
+/// forms above it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Series;
+
+impl So3Maps for Series {
+    #[inline]
+    fn exp_so3(u: &Vec3) -> Mat3 {
+        exp_so3_small(u)
+    }
+    #[inline]
+    fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3 {
+        exp_s2_small(u, q)
+    }
+    #[inline]
+    fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
+        dexp_inv_small(u, w)
+    }
+}
+
 /// θ² below which the series are used.
 const SERIES_LIMIT: f64 = 1e-2;
 
