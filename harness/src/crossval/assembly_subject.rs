@@ -1,17 +1,17 @@
-//! A Ch. 4 assembly scenario as a [`Subject`] of the cross-validation study: the
-//! reference is the analytic assembly plant on the model the engine simulates (its link
-//! inertia modelled, so the dense solve) at four times the scenario's substeps; the
-//! engine is the rapier tree rooted at the payload.
+//! A Ch. 4 assembly scenario as a [`Subject`](super::Subject) of the cross-validation
+//! study: the reference is the analytic assembly plant on the model the engine simulates
+//! (its link inertia modelled, so the dense solve) at four times the scenario's
+//! substeps; the engine is the rapier tree rooted at the payload.
 
-use slung_geometry::{exp_so3, project_tangent, Vec3};
+use slung_models::PayloadAssembly;
+use slung_plant::Plant;
 
-use super::quantities::{sample, Layout, Sample};
-use super::sensitivity::{tilt, INERTIA_CHANGE, TILT};
-use super::study::Subject;
+use super::quantities::{Layout, Sample};
+use super::scenario_subject::{samples, ScenarioSubject};
+use super::sensitivity::assembly_variants;
 use crate::assembly::{build_plant_with, engine_equivalent, AssemblyScenario};
 use crate::plants::PlantKind;
-use crate::run::simulate;
-use crate::{HarnessError, Scenario};
+use crate::HarnessError;
 
 /// An assembly scenario to cross-validate.
 pub struct AssemblySubject<'a> {
@@ -21,110 +21,39 @@ pub struct AssemblySubject<'a> {
     pub truncated: bool,
 }
 
-fn run(
-    s: &AssemblyScenario,
-    kind: PlantKind,
-    model: &slung_models::PayloadAssembly,
-    substeps: usize,
-) -> Result<Vec<Sample>, HarnessError> {
-    let plant_model = &slung_models::System::Assembly(model.clone());
-    let mut plant = build_plant_with(kind, s, model, substeps)?;
-    let mut controller = s.controller();
-    let mut out = Vec::new();
-    simulate(
-        &s.grid(),
-        plant.as_mut(),
-        controller.as_mut(),
-        false,
-        |state, inputs, c| {
-            out.push(sample(plant_model, state, inputs, c.unwrap_or(&[])));
-            Ok(())
-        },
-    )?;
-    Ok(out)
+/// The reference run of `s` with the analytic plant on `model`, at four times the
+/// scenario's substeps so that its own error is negligible against the engine's.
+fn reference(s: &AssemblyScenario, model: &PayloadAssembly) -> Result<Vec<Sample>, HarnessError> {
+    let mut plant = build_plant_with(PlantKind::Analytic, s, model, s.analytic.substeps * 4)?;
+    samples(s, plant.as_mut())
 }
 
-impl AssemblySubject<'_> {
-    fn reference_of(&self, s: &AssemblyScenario) -> Result<Vec<Sample>, HarnessError> {
-        let model = engine_equivalent(s);
-        run(s, PlantKind::Analytic, &model, s.analytic.substeps * 4)
-    }
-}
-
-impl Subject for AssemblySubject<'_> {
-    fn name(&self) -> String {
-        self.scenario.name.clone()
+impl ScenarioSubject for AssemblySubject<'_> {
+    type Scenario = AssemblyScenario;
+    fn scenario(&self) -> &AssemblyScenario {
+        self.scenario
     }
     fn layout(&self) -> Layout {
         Layout::assembly(&self.scenario.model)
     }
-    fn control_step(&self) -> f64 {
-        self.scenario.control_step
+    fn is_truncated(&self) -> bool {
+        self.truncated
     }
-    fn output_step(&self) -> f64 {
-        self.scenario.output_step()
+    fn reference_run(&self) -> Result<Vec<Sample>, HarnessError> {
+        reference(self.scenario, &engine_equivalent(self.scenario))
     }
-    fn reference(&self) -> Result<Vec<Sample>, HarnessError> {
-        self.reference_of(self.scenario)
+    fn perturbed_runs(&self) -> Result<Vec<(String, Vec<Sample>)>, HarnessError> {
+        assembly_variants(self.scenario)
+            .into_iter()
+            .map(|(label, s, model)| Ok((label, reference(&s, &model)?)))
+            .collect()
     }
-    /// The payload's attitude and vehicle 1's rotated by 1e-9 rad about b₁, the link at
-    /// vehicle 1 (the free end of its cable) tilted by 1e-9 rad, and every link inertia (as
-    /// the engine has it) changed by 1 %.
-    fn perturbed_references(&self) -> Result<Vec<(String, Vec<Sample>)>, HarnessError> {
-        let base = self.scenario;
-        let mut out = Vec::new();
-        let mut s = base.clone();
-        s.initial.payload.r *= exp_so3(&(Vec3::x() * TILT));
-        out.push((
-            format!("payload attitude rotated by {TILT:e} rad about b₁"),
-            self.reference_of(&s)?,
-        ));
-        let mut s = base.clone();
-        s.initial.carriers[0].r *= exp_so3(&(Vec3::x() * TILT));
-        out.push((
-            format!("vehicle 1 attitude rotated by {TILT:e} rad about b₁"),
-            self.reference_of(&s)?,
-        ));
-        let mut s = base.clone();
-        if let Some(l) = s.initial.carriers[0].links.first_mut() {
-            l.q = tilt(&l.q);
-            l.omega = project_tangent(&l.q, &l.omega);
-            out.push((
-                format!("link 1 of cable 1 tilted by {TILT:e} rad"),
-                self.reference_of(&s)?,
-            ));
-        }
-        let mut model = engine_equivalent(base);
-        for c in &mut model.carriers {
-            for l in &mut c.cable {
-                l.inertia *= 1.0 + INERTIA_CHANGE;
-                l.axial_inertia *= 1.0 + INERTIA_CHANGE;
-            }
-        }
-        out.push((
-            format!("link inertias × {}", 1.0 + INERTIA_CHANGE),
-            run(
-                base,
-                PlantKind::Analytic,
-                &model,
-                base.analytic.substeps * 4,
-            )?,
-        ));
-        Ok(out)
-    }
-    fn engine(&self, substeps: usize) -> Result<Vec<Sample>, HarnessError> {
-        run(
-            self.scenario,
+    fn engine_plant(&self, substeps: usize) -> Result<Box<dyn Plant>, HarnessError> {
+        build_plant_with(
             PlantKind::Rapier,
+            self.scenario,
             &self.scenario.model,
             substeps,
         )
-    }
-    fn control_columns(&self) -> Option<Vec<String>> {
-        let c = self.scenario.controller().diagnostic_columns();
-        (!c.is_empty()).then_some(c)
-    }
-    fn truncated(&self) -> bool {
-        self.truncated
     }
 }

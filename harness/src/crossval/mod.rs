@@ -9,8 +9,10 @@ pub mod hover_swing;
 mod outcomes;
 mod quantities;
 mod report;
+mod scenario_subject;
 mod sensitivity;
 mod study;
+mod vehicle_subject;
 
 pub use assembly_subject::AssemblySubject;
 pub use outcomes::{compare_outcomes, outcomes, OutcomeKind, OutcomeResult, SETTLING_BAND};
@@ -19,8 +21,12 @@ pub use quantities::{
     Orientation, Quantity, Sample, Shape,
 };
 pub use report::write_report;
-pub use sensitivity::{sensitivity, tilt, vehicle_variants, Sensitivity, INERTIA_CHANGE, TILT};
-pub use study::{
-    horizon_tolerance, run_study, samples as study_samples, study, QuantityResult, Study,
-    StudyOptions, Subject, VehicleSubject, HORIZON_WINDOW,
+pub use scenario_subject::samples as study_samples;
+pub use sensitivity::{
+    assembly_variants, sensitivity, tilt, vehicle_variants, Sensitivity, INERTIA_CHANGE, TILT,
 };
+pub use study::{
+    horizon_tolerance, run_study, study, QuantityResult, Study, StudyOptions, Subject,
+    HORIZON_WINDOW,
+};
+pub use vehicle_subject::VehicleSubject;

@@ -4,7 +4,10 @@
 
 use slung_geometry::{exp_so3, project_tangent, Vec3};
 
+use slung_models::PayloadAssembly;
+
 use super::quantities::{compare, Sample};
+use crate::assembly::{engine_equivalent, AssemblyScenario};
 use crate::scenario::VehicleScenario;
 
 /// Initial tilt of the last link, rad.
@@ -56,6 +59,58 @@ pub fn vehicle_variants(scenario: &VehicleScenario) -> Vec<(String, VehicleScena
         s.system = slung_models::System::Vehicle(s.model.clone());
         variants.push((format!("link inertias × {}", 1.0 + INERTIA_CHANGE), s));
     }
+    variants
+}
+
+/// The perturbed copies of an assembly scenario, each with the model its reference
+/// simulates (the engine's, [`engine_equivalent`]): the payload's attitude and vehicle
+/// 1's rotated by [`TILT`] about b₁, the link at vehicle 1 (the free end of its cable)
+/// tilted by [`TILT`], and every link inertia (as the engine has it) changed by
+/// [`INERTIA_CHANGE`] — in the reference's model only: the controller stays the one
+/// designed on the scenario's.
+pub fn assembly_variants(
+    scenario: &AssemblyScenario,
+) -> Vec<(String, AssemblyScenario, PayloadAssembly)> {
+    let mut variants = Vec::new();
+    let mut s = scenario.clone();
+    s.initial.payload.r *= exp_so3(&(Vec3::x() * TILT));
+    let model = engine_equivalent(&s);
+    variants.push((
+        format!("payload attitude rotated by {TILT:e} rad about b₁"),
+        s,
+        model,
+    ));
+    let mut s = scenario.clone();
+    s.initial.carriers[0].r *= exp_so3(&(Vec3::x() * TILT));
+    let model = engine_equivalent(&s);
+    variants.push((
+        format!("vehicle 1 attitude rotated by {TILT:e} rad about b₁"),
+        s,
+        model,
+    ));
+    let mut s = scenario.clone();
+    if let Some(l) = s.initial.carriers[0].links.first_mut() {
+        l.q = tilt(&l.q);
+        l.omega = project_tangent(&l.q, &l.omega);
+        let model = engine_equivalent(&s);
+        variants.push((
+            format!("link 1 of cable 1 tilted by {TILT:e} rad"),
+            s,
+            model,
+        ));
+    }
+    let mut model = engine_equivalent(scenario);
+    for c in &mut model.carriers {
+        for l in &mut c.cable {
+            l.inertia *= 1.0 + INERTIA_CHANGE;
+            l.axial_inertia *= 1.0 + INERTIA_CHANGE;
+        }
+    }
+    variants.push((
+        format!("link inertias × {}", 1.0 + INERTIA_CHANGE),
+        scenario.clone(),
+        model,
+    ));
     variants
 }
 

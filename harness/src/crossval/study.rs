@@ -1,17 +1,16 @@
 //! The convergence study: the reference, the engine ladder, errors, orders, the
 //! Richardson-extrapolated gap and the verdict.
 
-use slung_plant::{Plant, PlantError};
+use slung_plant::PlantError;
 
 use super::outcomes::{compare_outcomes, outcomes, OutcomeResult};
 use super::quantities::{
-    compare, component_distance, components, quantities as quantity_list, sample, Kind, Layout,
-    Sample,
+    compare, component_distance, components, quantities as quantity_list, Kind, Layout, Sample,
 };
-use super::sensitivity::{sensitivity, vehicle_variants, Sensitivity};
-use crate::run::simulate;
+use super::sensitivity::{sensitivity, Sensitivity};
+use super::vehicle_subject::{EngineBuilder, VehicleSubject};
 use crate::scenario::VehicleScenario;
-use crate::{HarnessError, Scenario};
+use crate::HarnessError;
 
 /// What a study compares: one system (a vehicle scenario, an assembly scenario), its
 /// reference runs and its engine runs, all as [`Sample`]s in the order of its layout.
@@ -189,84 +188,11 @@ pub struct Study {
     pub pass: bool,
 }
 
-/// Samples of `scenario` on `plant`, with the controller's diagnostics.
-pub fn samples(
-    scenario: &VehicleScenario,
-    plant: &mut dyn Plant,
-) -> Result<Vec<Sample>, HarnessError> {
-    let mut out = Vec::new();
-    let model = plant.model().clone();
-    let mut controller = crate::control::controller_for(scenario);
-    simulate(
-        &scenario.grid(),
-        plant,
-        controller.as_mut(),
-        false,
-        |s, u, c| {
-            out.push(sample(&model, s, u, c.unwrap_or(&[])));
-            Ok(())
-        },
-    )?;
-    Ok(out)
-}
-
 fn observed_order(coarse: f64, fine: f64, ratio: f64, floor: f64) -> Option<f64> {
     if coarse > floor && fine > floor {
         Some((coarse / fine).ln() / ratio.ln())
     } else {
         None
-    }
-}
-
-/// Builds the engine plant of a scenario at a given substep count.
-pub type EngineBuilder<'a> =
-    &'a dyn Fn(&VehicleScenario, usize) -> Result<Box<dyn Plant>, PlantError>;
-
-/// A vehicle scenario as a [`Subject`]: `reference` simulates a scenario on the
-/// reference plant, `engine` builds the engine plant of a scenario at a substep count.
-pub struct VehicleSubject<'a> {
-    /// The scenario.
-    pub scenario: &'a VehicleScenario,
-    /// The reference simulation of a (possibly perturbed) scenario.
-    pub reference: &'a dyn Fn(&VehicleScenario) -> Result<Vec<Sample>, PlantError>,
-    /// The engine plant at a substep count.
-    pub engine: EngineBuilder<'a>,
-    /// True when `scenario` was cut short of its file's duration (at the horizon).
-    pub truncated: bool,
-}
-
-impl Subject for VehicleSubject<'_> {
-    fn name(&self) -> String {
-        self.scenario.name.clone()
-    }
-    fn layout(&self) -> Layout {
-        Layout::vehicle(&self.scenario.model)
-    }
-    fn control_step(&self) -> f64 {
-        self.scenario.control_step
-    }
-    fn output_step(&self) -> f64 {
-        self.scenario.control_step * self.scenario.output_every as f64
-    }
-    fn reference(&self) -> Result<Vec<Sample>, HarnessError> {
-        Ok((self.reference)(self.scenario)?)
-    }
-    fn perturbed_references(&self) -> Result<Vec<(String, Vec<Sample>)>, HarnessError> {
-        vehicle_variants(self.scenario)
-            .into_iter()
-            .map(|(label, s)| Ok((label, (self.reference)(&s)?)))
-            .collect()
-    }
-    fn engine(&self, substeps: usize) -> Result<Vec<Sample>, HarnessError> {
-        let mut plant = (self.engine)(self.scenario, substeps)?;
-        samples(self.scenario, plant.as_mut())
-    }
-    fn control_columns(&self) -> Option<Vec<String>> {
-        let c = crate::control::controller_for(self.scenario).diagnostic_columns();
-        (!c.is_empty()).then_some(c)
-    }
-    fn truncated(&self) -> bool {
-        self.truncated
     }
 }
 
