@@ -37,7 +37,7 @@ pub use assembly::{
 #[path = "generator_elements.rs"]
 mod elements;
 use elements::{
-    attr, cable_link, comment_safe, num, prologue, rigid_link, rotors, rounded, spherical_joint,
+    attr, cable_link, comment_safe, header, num, rigid_link, rotors, rounded, spherical_joint,
 };
 
 use slung_geometry::frames::convert_vector;
@@ -241,23 +241,20 @@ pub fn write_urdf(model: &VehicleModel) -> String {
 pub fn write_urdf_with_notes(model: &VehicleModel, notes: &[String]) -> String {
     let q = &model.quadrotor;
     let mut s = String::new();
-    prologue(&mut s, &model.name);
-    for n in notes {
-        let _ = writeln!(s, "  {}", comment_safe(n));
-    }
-    let _ = writeln!(
-        s,
-        "  {} cable link(s), total mass {} kg, hover thrust {} N.",
-        model.link_count(),
-        rounded(model.total_mass()),
-        rounded(model.hover_thrust())
-    );
-    s.push_str(
+    header(
+        &mut s,
+        &model.name,
+        notes.iter().map(|n| comment_safe(n)),
+        &format!(
+            "{} cable link(s), total mass {} kg, hover thrust {} N.",
+            model.link_count(),
+            rounded(model.total_mass()),
+            rounded(model.hover_thrust())
+        ),
         "  Conventions (models/README.md): URDF z up, body x forward / y left / z up; each\n  \
          cable link's frame origin is its inboard spherical joint, its point mass (inertial\n  \
          origin) at (0, 0, -c), the next joint at (0, 0, -l).\n-->\n",
     );
-    let _ = writeln!(s, "<robot name=\"{}\">", attr(&model.name));
 
     // Extension.
     let cable_end = model

@@ -29,7 +29,7 @@ use nalgebra::{Matrix3, Vector3};
 use slung_geometry::frames::convert_vector;
 
 use super::elements::{
-    attr, cable_link, comment_safe, num, prologue, rigid_link, rotors, rounded, spherical_joint,
+    attr, cable_link, comment_safe, header, num, rigid_link, rotors, rounded, spherical_joint,
 };
 use super::{empty_link_name, LinkSpec};
 use crate::urdf::EXTENSION_NAMESPACE;
@@ -268,28 +268,23 @@ pub fn write_assembly_urdf(model: &PayloadAssembly) -> String {
 /// [`write_assembly_urdf`] with extra comment lines at the top.
 pub fn write_assembly_urdf_with_notes(model: &PayloadAssembly, notes: &[String]) -> String {
     let mut s = String::new();
-    prologue(&mut s, &model.name);
-    for n in notes {
-        for line in wrapped(&comment_safe(n), 88) {
-            let _ = writeln!(s, "  {line}");
-        }
-    }
-    let _ = writeln!(
-        s,
-        "  {} quadrotor(s), {} cable link(s), total mass {} kg, total hover thrust {} N.",
-        model.vehicle_count(),
-        model.link_count(),
-        rounded(model.total_mass()),
-        rounded(model.hover_thrust())
-    );
-    s.push_str(
+    header(
+        &mut s,
+        &model.name,
+        notes.iter().flat_map(|n| wrapped(&comment_safe(n), 88)),
+        &format!(
+            "{} quadrotor(s), {} cable link(s), total mass {} kg, total hover thrust {} N.",
+            model.vehicle_count(),
+            model.link_count(),
+            rounded(model.total_mass()),
+            rounded(model.hover_thrust())
+        ),
         "  Conventions (models/README.md, \"Assemblies\"): URDF z up; the payload is the root\n  \
          link; each cable is a chain of spherical joints payload -> link n -> ... -> link 1 ->\n  \
          quadrotor (a leaf joined at its centre of mass). A cable link's frame origin is its\n  \
          payload-side joint, where its point mass sits; the joint toward the vehicle is at\n  \
          (0, 0, +l).\n-->\n",
     );
-    let _ = writeln!(s, "<robot name=\"{}\">", attr(&model.name));
     let _ = writeln!(
         s,
         "  <slung:assembly xmlns:slung=\"{EXTENSION_NAMESPACE}\" payload=\"{}\">",

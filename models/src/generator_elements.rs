@@ -13,15 +13,29 @@ use slung_geometry::frames::convert_inertia;
 use crate::urdf::THESIS_ROTOR_LAYOUT;
 use crate::Rotors;
 
-/// The XML declaration and the first line of the leading comment, which says where the
-/// file comes from; the caller writes the rest of the comment and closes it.
-pub(super) fn prologue(s: &mut String, model_name: &str) {
+/// The XML declaration, the leading comment and the opening `<robot>` tag of a file: where
+/// it comes from, the `notes` (one comment line each, already made comment-safe), a
+/// `summary` line of the model and the `conventions` paragraph of its kind, which closes
+/// the comment (models/README.md).
+pub(super) fn header(
+    s: &mut String,
+    model_name: &str,
+    notes: impl IntoIterator<Item = String>,
+    summary: &str,
+    conventions: &str,
+) {
     s.push_str("<?xml version=\"1.0\"?>\n<!--\n");
     let _ = writeln!(
         s,
         "  {}: written by slung_models::generator.",
         comment_safe(model_name)
     );
+    for line in notes {
+        let _ = writeln!(s, "  {line}");
+    }
+    let _ = writeln!(s, "  {summary}");
+    s.push_str(conventions);
+    let _ = writeln!(s, "<robot name=\"{}\">", attr(model_name));
 }
 
 /// `<slung:rotors>` with the four rotors of the thesis layout, each line indented by
