@@ -39,6 +39,7 @@ use crate::attitude_command::{attitude_from_thrust, Jet};
 use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
 use crate::reference::{FixedHeading, HeadingReference};
+use crate::saturation::{advance_integral, sat};
 use crate::{AssemblyDiagnostics, VehicleDiagnostics};
 use crate::{ControlError, Gain};
 
@@ -239,10 +240,6 @@ impl PayloadAssemblyController {
             problem,
         }
     }
-}
-
-fn sat(v: f64, s: f64) -> f64 {
-    v.clamp(-s, s)
 }
 
 impl ControlLaw for PayloadAssemblyController {
@@ -447,14 +444,9 @@ impl ControlLaw for PayloadAssemblyController {
         rate: &AssemblyControllerState,
         dt: f64,
     ) -> AssemblyControllerState {
-        let mut e_u = &own.e_u + &rate.e_u * dt;
-        if let Some(i) = &self.integral {
-            if i.anti_windup {
-                e_u.apply(|v| *v = sat(*v, i.sigma));
-            }
-        }
+        let anti_windup = self.integral.as_ref().filter(|i| i.anti_windup);
         AssemblyControllerState {
-            e_u,
+            e_u: advance_integral(&own.e_u, &rate.e_u, dt, anti_windup.map(|i| i.sigma)),
             e_i: own
                 .e_i
                 .iter()

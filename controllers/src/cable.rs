@@ -43,6 +43,7 @@ use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
 use crate::linearization::CableLinearization;
 use crate::reference::{FixedHeading, HeadingReference};
+use crate::saturation::{advance_integral, sat};
 use crate::Diagnostics;
 use crate::{ControlError, Gain};
 
@@ -278,10 +279,6 @@ pub struct FlexibleCableController {
     pub attitude: CableAttitudeGains,
     /// How 𝐱̈ is predicted for Ȧ, Ä (default: [`AccelerationPrediction::MomentumEstimate`]).
     pub prediction: AccelerationPrediction,
-}
-
-fn sat(v: f64, s: f64) -> f64 {
-    v.clamp(-s, s)
 }
 
 impl FlexibleCableController {
@@ -573,14 +570,9 @@ impl ControlLaw for FlexibleCableController {
     }
 
     fn advance(&self, own: &CableState, rate: &CableState, dt: f64) -> CableState {
-        let mut e_x = &own.e_x + &rate.e_x * dt;
-        if let Some(i) = &self.integral {
-            if i.anti_windup {
-                e_x.apply(|v| *v = sat(*v, i.sigma));
-            }
-        }
+        let anti_windup = self.integral.as_ref().filter(|i| i.anti_windup);
         CableState {
-            e_x,
+            e_x: advance_integral(&own.e_x, &rate.e_x, dt, anti_windup.map(|i| i.sigma)),
             e_i: own.e_i + rate.e_i * dt,
             momentum: rate.momentum,
         }

@@ -43,6 +43,7 @@ pub mod mixer;
 mod open_loop;
 pub mod position;
 pub mod reference;
+mod saturation;
 mod second_order;
 pub mod stability;
 
