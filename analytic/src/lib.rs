@@ -18,7 +18,6 @@ mod rates;
 mod rkmk4;
 mod sphere;
 pub use lie_rk4::LieRk4;
-mod mass_coefficients;
 mod plant;
 mod vector_field;
 
@@ -26,7 +25,7 @@ pub use chain_dense::accelerations_dense;
 pub use chain_recursive::ChainSolver;
 pub use chain_tension::TensionSolver;
 pub use energy::{input_power, mechanical_energy};
-pub use mass_coefficients::MassCoefficients;
 pub use plant::{AnalyticOptions, AnalyticPlant, Solver};
 pub use rates::Rates;
+pub use slung_models::MassCoefficients;
 pub use vector_field::{Accelerations, VectorField, RECURSION_RESIDUAL_LIMIT};

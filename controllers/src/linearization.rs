@@ -18,7 +18,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3x2};
 use slung_geometry::{hat, Vec3};
-use slung_models::{VehicleModel, GRAVITY};
+use slung_models::{MassCoefficients, VehicleModel, GRAVITY};
 use slung_plant::State;
 
 use crate::second_order;
@@ -56,21 +56,16 @@ impl CableLinearization {
     pub fn new(model: &VehicleModel) -> Self {
         let n = model.link_count();
         let dim = 3 + 2 * n;
-        let mut hanging = vec![0.0; n];
-        let mut acc = 0.0;
-        for i in (0..n).rev() {
-            acc += model.cable[i].mass;
-            hanging[i] = acc;
-        }
-        let l: Vec<f64> = model.cable.iter().map(|c| c.length).collect();
-        let m00 = model.total_mass();
+        // M₀₀, M₀ᵢ, Mᵢⱼ and the hanging masses Σ_{a≥i} m_a of eq. `Mij`, as the plant's.
+        let coeffs = MassCoefficients::new(model);
+        let m00 = coeffs.m00;
         let nmap = deflection_map();
         let mut m = DMatrix::<f64>::zeros(dim, dim);
         for k in 0..3 {
             m[(k, k)] = m00;
         }
         for i in 0..n {
-            let m0i = hanging[i] * l[i];
+            let m0i = coeffs.m0[i];
             // 𝐌_xq,i = −M₀ᵢ ê₃ C = M₀ᵢ · deflection_map.
             for r in 0..3 {
                 for c in 0..2 {
@@ -79,7 +74,7 @@ impl CableLinearization {
                 }
             }
             for j in 0..n {
-                let mij = hanging[i.max(j)] * l[i] * l[j];
+                let mij = coeffs.mij(i, j);
                 for c in 0..2 {
                     m[(3 + 2 * i + c, 3 + 2 * j + c)] = mij;
                 }
@@ -91,7 +86,8 @@ impl CableLinearization {
         let mut g = DMatrix::<f64>::zeros(dim, dim);
         for i in 0..n {
             for c in 0..2 {
-                g[(3 + 2 * i + c, 3 + 2 * i + c)] = hanging[i] * GRAVITY * l[i];
+                g[(3 + 2 * i + c, 3 + 2 * i + c)] =
+                    coeffs.hanging_mass[i] * GRAVITY * coeffs.length[i];
             }
         }
         let mut b = DMatrix::<f64>::zeros(dim, 3);

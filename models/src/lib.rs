@@ -11,6 +11,7 @@
 mod assembly;
 mod error;
 pub mod generator;
+mod mass_coefficients;
 mod system;
 pub mod thesis;
 pub mod thesis_ch4;
@@ -19,6 +20,7 @@ mod vehicle_model;
 
 pub use assembly::{Carrier, Payload, PayloadAssembly};
 pub use error::ModelError;
+pub use mass_coefficients::MassCoefficients;
 pub use system::System;
 pub use urdf::{
     load_assembly_urdf, load_urdf, parse_assembly_urdf, parse_urdf, read_assembly_urdf, read_urdf,

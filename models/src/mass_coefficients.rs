@@ -1,8 +1,10 @@
-use slung_models::VehicleModel;
+use crate::VehicleModel;
 
 /// The inertia coefficients of the Ch. 3 kinetic energy (thesis eq. `Mij`):
 /// M₀₀ = m + Σ mᵢ, M₀ᵢ = (Σ_{a≥i} m_a) lᵢ, Mᵢⱼ = (Σ_{a≥max(i,j)} m_a) lᵢ lⱼ.
-/// Indices here are 0-based: `m0[i]` is M₀,ᵢ₊₁.
+/// Indices here are 0-based: `m0[i]` is M₀,ᵢ₊₁. A property of the model: the analytic
+/// plant's equations of motion (Prop. 3.1) and the controllers' linearisation
+/// (Prop. 3.2) are both written in them.
 #[derive(Clone, Debug)]
 pub struct MassCoefficients {
     /// M₀₀, kg.
