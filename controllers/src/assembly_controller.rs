@@ -232,14 +232,6 @@ impl PayloadAssemblyController {
     pub fn momentum(&self, xdot: &DVector<f64>) -> DVector<f64> {
         &self.lin.m * xdot
     }
-
-    fn fail(&self, t: f64, problem: String) -> ControlError {
-        ControlError::Failed {
-            name: self.name.clone(),
-            t,
-            problem,
-        }
-    }
 }
 
 impl ControlLaw for PayloadAssemblyController {

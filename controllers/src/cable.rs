@@ -396,14 +396,6 @@ impl FlexibleCableController {
         }
         p
     }
-
-    fn fail(&self, t: f64, problem: String) -> ControlError {
-        ControlError::Failed {
-            name: self.name.clone(),
-            t,
-            problem,
-        }
-    }
 }
 
 impl ControlLaw for FlexibleCableController {

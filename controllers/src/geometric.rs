@@ -143,14 +143,6 @@ impl GeometricController {
         )
     }
 
-    fn fail(&self, t: f64, problem: String) -> ControlError {
-        ControlError::Failed {
-            name: self.name.clone(),
-            t,
-            problem,
-        }
-    }
-
     fn regressors(&self, state: &State) -> Result<(DMatrix<f64>, DMatrix<f64>), ControlError> {
         let wx = self.regressor_x.evaluate(state);
         let wr = self.regressor_r.evaluate(state);

@@ -107,6 +107,15 @@ pub trait ControlLaw {
 
     /// ζ advanced by `dt` with the rate `rate` (explicit Euler plus any projection).
     fn advance(&self, own: &Self::Own, rate: &Self::Rate, dt: f64) -> Self::Own;
+
+    /// The error of this law at time `t`: it is reported under the law's name.
+    fn fail(&self, t: f64, problem: String) -> ControlError {
+        ControlError::Failed {
+            name: self.name().to_string(),
+            t,
+            problem,
+        }
+    }
 }
 
 /// What the wrapper did on the last step, per vehicle.
@@ -192,16 +201,15 @@ impl<L: ControlLaw> Integrated<L> {
     ) -> Result<&[Input], ControlError> {
         let out = self.law.evaluate(&self.own, measured)?;
         if let Some((i, u)) = out.inputs.iter().enumerate().find(|(_, u)| !u.is_finite()) {
-            return Err(ControlError::Failed {
-                name: self.law.name().to_string(),
-                t: measured.time(),
-                problem: format!(
+            return Err(self.law.fail(
+                measured.time(),
+                format!(
                     "non-finite command for vehicle {}: f = {}, M = {:?}",
                     i + 1,
                     u.f,
                     u.moment
                 ),
-            });
+            ));
         }
         let n = out.inputs.len();
         let mut applied = Vec::with_capacity(n);
