@@ -43,6 +43,7 @@ use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
 use crate::linearization::CableLinearization;
 use crate::reference::{FixedHeading, HeadingReference};
+use crate::saturation::{advance_integral, sat};
 use crate::Diagnostics;
 use crate::{ControlError, Gain};
 
@@ -280,10 +281,6 @@ pub struct FlexibleCableController {
     pub prediction: AccelerationPrediction,
 }
 
-fn sat(v: f64, s: f64) -> f64 {
-    v.clamp(-s, s)
-}
-
 impl FlexibleCableController {
     /// A controller for `model` hovering at `x_d`, with heading b₁d = e₁.
     pub fn new(
@@ -398,14 +395,6 @@ impl FlexibleCableController {
             p += l.omega.cross(&l.q) * m0i;
         }
         p
-    }
-
-    fn fail(&self, t: f64, problem: String) -> ControlError {
-        ControlError::Failed {
-            name: self.name.clone(),
-            t,
-            problem,
-        }
     }
 }
 
@@ -573,14 +562,9 @@ impl ControlLaw for FlexibleCableController {
     }
 
     fn advance(&self, own: &CableState, rate: &CableState, dt: f64) -> CableState {
-        let mut e_x = &own.e_x + &rate.e_x * dt;
-        if let Some(i) = &self.integral {
-            if i.anti_windup {
-                e_x.apply(|v| *v = sat(*v, i.sigma));
-            }
-        }
+        let anti_windup = self.integral.as_ref().filter(|i| i.anti_windup);
         CableState {
-            e_x,
+            e_x: advance_integral(&own.e_x, &rate.e_x, dt, anti_windup.map(|i| i.sigma)),
             e_i: own.e_i + rate.e_i * dt,
             momentum: rate.momentum,
         }

@@ -111,10 +111,16 @@ pub(crate) fn assembly_plant(
 pub fn engine_equivalent(system: &System, rapier: &RapierOptions) -> System {
     match system {
         System::Vehicle(m) => System::Vehicle(engine_equivalent_model(m, rapier)),
-        System::Assembly(a) => System::Assembly(
-            slung_engine::assembly::engine_equivalent_assembly(a, rapier.link_inertia),
-        ),
+        System::Assembly(a) => System::Assembly(engine_equivalent_assembly(a, rapier)),
     }
+}
+
+/// [`engine_equivalent`] of an assembly.
+pub fn engine_equivalent_assembly(
+    model: &PayloadAssembly,
+    rapier: &RapierOptions,
+) -> PayloadAssembly {
+    slung_engine::assembly::engine_equivalent_assembly(model, rapier.link_inertia)
 }
 
 /// [`engine_equivalent`] of a vehicle model.
