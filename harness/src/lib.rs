@@ -10,6 +10,7 @@ pub mod error;
 pub mod plants;
 pub mod plot;
 pub mod recorded_run;
+pub mod replay;
 pub mod run;
 pub mod run_record;
 pub mod scenario;

@@ -64,7 +64,23 @@ impl TraceDiff {
     }
 }
 
-const TIME_MATCH: f64 = 1e-9;
+/// Relative tolerance under which two sample times are the same time.
+pub const TIME_MATCH: f64 = 1e-9;
+
+/// |a − b| as `slung diff` counts it: NaN on one side only is an infinite difference,
+/// NaN on both sides agrees (0).
+pub fn difference(a: f64, b: f64) -> f64 {
+    let d = (a - b).abs();
+    if d.is_nan() {
+        if a.is_nan() && b.is_nan() {
+            0.0
+        } else {
+            f64::INFINITY
+        }
+    } else {
+        d
+    }
+}
 
 /// Compares `b` against `a`.
 pub fn diff(a: &Trace, b: &Trace, o: &DiffOptions) -> Result<TraceDiff, HarnessError> {
@@ -183,17 +199,7 @@ pub fn diff(a: &Trace, b: &Trace, o: &DiffOptions) -> Result<TraceDiff, HarnessE
             } else {
                 b.rows[k][jb]
             };
-            let d = (va - vb).abs();
-            // NaN on one side only is an infinite difference; NaN on both agrees.
-            let d = if d.is_nan() {
-                if va.is_nan() && vb.is_nan() {
-                    0.0
-                } else {
-                    f64::INFINITY
-                }
-            } else {
-                d
-            };
+            let d = difference(va, vb);
             if d > cd.max_abs {
                 cd.max_abs = d;
                 cd.t_max = t;

@@ -11,6 +11,7 @@ pub mod crossval;
 pub mod diff;
 pub mod model;
 pub mod plot;
+pub mod replay;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -41,6 +42,8 @@ pub enum Command {
     CheckGains(check_gains::CheckGainsArgs),
     /// Write SVG plots of a run directory (trace.csv, control.csv) after the thesis figures.
     Plot(plot::PlotArgs),
+    /// Write a 3-D replay of run directories of one model as one self-contained HTML page.
+    Replay(replay::ReplayArgs),
 }
 
 /// How a command that ran to its end came out.
@@ -72,5 +75,6 @@ pub fn execute(cli: Cli) -> Result<Verdict, crate::HarnessError> {
         Command::Model(a) => model::execute(*a).map(|()| Verdict::Pass),
         Command::CheckGains(a) => check_gains::execute(a).map(Verdict::from),
         Command::Plot(a) => plot::execute(a).map(|()| Verdict::Pass),
+        Command::Replay(a) => replay::execute(a).map(|()| Verdict::Pass),
     }
 }
