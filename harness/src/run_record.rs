@@ -5,9 +5,10 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 use slung_geometry::Vec3;
-use slung_models::VehicleModel;
+use slung_models::{Rotors, VehicleModel};
 
 use crate::control::payload_assembly::AssemblyControl;
+use crate::replay::scene::PayloadShape;
 use crate::run::RunOutcome;
 use crate::scenario::{AssemblyScenario, ControlSpec, VehicleScenario};
 use crate::{HarnessError, Scenario};
@@ -25,6 +26,18 @@ pub(crate) fn m3(m: &nalgebra::Matrix3<f64>) -> Value {
     ])
 }
 
+/// A vehicle's rotor data, or null.
+fn rotors_json(rotors: Option<&Rotors>) -> Value {
+    rotors.map_or(Value::Null, |r| {
+        json!({
+            "arm_length": r.arm_length,
+            "torque_coefficient": r.torque_coefficient,
+            "thrust_min": r.thrust_min,
+            "thrust_max": r.thrust_max,
+        })
+    })
+}
+
 /// The model as a JSON value (thesis frame).
 pub fn model_json(model: &VehicleModel) -> Value {
     let q = &model.quadrotor;
@@ -34,12 +47,7 @@ pub fn model_json(model: &VehicleModel) -> Value {
             "name": q.name,
             "mass": q.mass,
             "inertia": m3(&q.inertia),
-            "rotors": q.rotors.as_ref().map(|r| json!({
-                "arm_length": r.arm_length,
-                "torque_coefficient": r.torque_coefficient,
-                "thrust_min": r.thrust_min,
-                "thrust_max": r.thrust_max,
-            })),
+            "rotors": rotors_json(q.rotors.as_ref()),
             "cable_attachment": v3(&q.cable_attachment),
         },
         "cable": model.cable.iter().map(|l| json!({
@@ -129,11 +137,15 @@ pub fn assembly_json(s: &AssemblyScenario) -> Value {
         "model_source": s.model_source,
         "model": {
             "name": m.name,
-            "payload": {"name": m.payload.name, "mass": m.payload.mass, "inertia": m3(&m.payload.inertia)},
+            "payload": {
+                "name": m.payload.name, "mass": m.payload.mass, "inertia": m3(&m.payload.inertia),
+                "shape": PayloadShape::from_inertia(m.payload.mass, &m.payload.inertia).to_json(),
+            },
             "vehicles": m.carriers.iter().map(|c| json!({
                 "name": c.quadrotor.name,
                 "mass": c.quadrotor.mass,
                 "inertia": m3(&c.quadrotor.inertia),
+                "rotors": rotors_json(c.quadrotor.rotors.as_ref()),
                 "attachment": v3(&c.attachment),
                 "cable": c.cable.iter().map(|l| json!({
                     "name": l.name, "mass": l.mass, "length": l.length, "inertia": l.inertia,
