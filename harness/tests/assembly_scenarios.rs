@@ -242,10 +242,12 @@ fn slung_run_writes_trace_control_json_and_plots_for_an_assembly() {
     let out = dir.path().join("out");
     slung_harness::cli::run::execute(slung_harness::cli::run::RunArgs {
         scenario: scen.clone(),
-        plant: PlantKind::Analytic,
+        plant: vec![PlantKind::Analytic],
         out: out.clone(),
         quiet: true,
         plots: true,
+        replay: false,
+        fps: slung_harness::replay::DEFAULT_FPS,
     })
     .unwrap();
     let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();

@@ -56,6 +56,11 @@ pub struct CrossvalArgs {
     /// Scenarios run at once (default: one per core).
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Also run the reference and the finest engine rung again as run directories
+    /// (OUT[/scenario]/replay/reference, …/engine) and write their 3-D replay
+    /// (OUT[/scenario]/replay.html; docs/replay.md).
+    #[arg(long)]
+    pub replay: bool,
 }
 
 /// The reference of a cross-validation: the analytic plant on the model the engine
@@ -173,6 +178,63 @@ pub fn crossval_file(
     };
     let report = write_report(&study, out)?;
     Ok((study, report))
+}
+
+/// The replay of a study of `path` (with the same options as [`crossval_file`]): the
+/// reference (the analytic plant on the model the engine simulates, at four times the
+/// scenario's substeps) and the engine at the finest rung of the ladder, over the span
+/// the study compares, run again (the study keeps no traces) into `out`/replay/reference
+/// and `out`/replay/engine, and their replay `out`/replay.html.
+pub fn replay_file(
+    path: &Path,
+    ladder: &[usize],
+    long: bool,
+    horizon: Option<f64>,
+    out: &Path,
+) -> Result<crate::replay::ReplaySummary, HarnessError> {
+    let full = crate::load_scenario(path)?;
+    let opts = options_for(full.crossval(), ladder, long, horizon)?;
+    let grid = full.grid();
+    let output_step = grid.control_step * grid.output_every as f64;
+    let scenario = cut_at(full.duration(), output_step, opts.horizon)
+        .and_then(|d| full.with_duration(d))
+        .unwrap_or(full);
+    let s = scenario.as_ref();
+    let substeps = s.substeps(PlantKind::Analytic) * 4;
+    let finest = opts.ladder.last().copied().unwrap_or(1);
+    let dirs = [out.join("replay/reference"), out.join("replay/engine")];
+    let mut reference =
+        s.build_plant_with(PlantKind::Analytic, &s.engine_equivalent(), substeps)?;
+    crate::cli::run::write_run(
+        s,
+        path,
+        reference.as_mut(),
+        PlantKind::Analytic.name(),
+        &dirs[0],
+        false,
+        Some(serde_json::json!({"crossval_replay": {
+            "role": "reference: the analytic plant on the model the engine simulates (its link inertia)",
+            "analytic_substeps": substeps,
+        }})),
+    )?;
+    let mut engine = s.build_plant_with(PlantKind::Rapier, s.system(), finest)?;
+    crate::cli::run::write_run(
+        s,
+        path,
+        engine.as_mut(),
+        PlantKind::Rapier.name(),
+        &dirs[1],
+        false,
+        Some(serde_json::json!({"crossval_replay": {
+            "role": "the engine at the finest rung of the ladder",
+            "rapier_substeps": finest,
+        }})),
+    )?;
+    crate::replay::write(
+        &dirs,
+        &out.join("replay.html"),
+        &crate::replay::ReplayOptions::default(),
+    )
 }
 
 /// The lines `slung crossval` prints for one study.
@@ -298,6 +360,10 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
     if files.len() == 1 {
         let (study, report) = crossval_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)?;
         print!("{}", describe(&study, &report));
+        if a.replay {
+            let r = replay_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)?;
+            println!("{}", crate::cli::replay::describe(&r));
+        }
         return Ok(study.pass);
     }
 
@@ -315,6 +381,15 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
                 let stem = f.file_stem().map(|s| s.to_string_lossy().to_string());
                 let dir = a.out.join(stem.unwrap_or_else(|| "scenario".into()));
                 let r = crossval_file(f, &a.ladder, a.long, a.horizon, &dir);
+                let r = match r {
+                    Ok(done) if a.replay => {
+                        replay_file(f, &a.ladder, a.long, a.horizon, &dir).map(|s| {
+                            println!("{}", crate::cli::replay::describe(&s));
+                            done
+                        })
+                    }
+                    r => r,
+                };
                 (f.clone(), r, t0.elapsed().as_secs_f64())
             })
             .collect()

@@ -1,25 +1,28 @@
-//! `slung run SCENARIO --plant analytic|rapier --out DIR`.
+//! `slung run SCENARIO --plant analytic|rapier[,…] --out DIR [--replay]`.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
+use slung_plant::Plant;
 
 use crate::control::control_trace::ControlTraceWriter;
 use crate::plants::PlantKind;
+use crate::replay::{ReplayOptions, DEFAULT_FPS};
 use crate::run::simulate;
 use crate::run_record::{record, write_json_atomic};
 use crate::trace::TraceWriter;
-use crate::HarnessError;
+use crate::{HarnessError, Scenario};
 
 /// Arguments of `slung run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
-    /// Which plant simulates it.
-    #[arg(long, value_enum, default_value = "analytic")]
-    pub plant: PlantKind,
+    /// Which plant simulates it; several (`--plant analytic,rapier`) run one after the
+    /// other, each into DIR/<plant>/.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "analytic")]
+    pub plant: Vec<PlantKind>,
     /// Output directory (created if missing).
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -29,20 +32,47 @@ pub struct RunArgs {
     /// Also write SVG plots of the run to DIR/plots (as `slung plot DIR`).
     #[arg(long)]
     pub plots: bool,
+    /// Also write DIR/replay.html, a 3-D replay of the run(s), the first plant drawn
+    /// solid (as `slung replay`).
+    #[arg(long)]
+    pub replay: bool,
+    /// The replay's frame budget: at most this many frames per simulated second.
+    #[arg(long, default_value_t = DEFAULT_FPS, requires = "replay")]
+    pub fps: f64,
 }
 
-/// Runs it.
-pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
-    let scenario = crate::load_scenario(&a.scenario)?;
-    let scenario = scenario.as_ref();
-    create_out(&a.out)?;
-    let mut plant = scenario.build_plant(a.plant)?;
+/// What [`write_run`] wrote.
+#[derive(Clone, Debug)]
+pub struct RunWritten {
+    /// Control steps taken.
+    pub steps: usize,
+    /// Wall time of the loop, s.
+    pub wall_seconds: f64,
+    /// The trace.
+    pub trace: PathBuf,
+    /// True when a control.csv was written (a closed loop).
+    pub closed_loop: bool,
+}
+
+/// Runs `scenario` (read from `source`) on `plant`, named `plant_name`, and writes
+/// `out`/trace.csv, control.csv (closed loop) and run.json, with `extra` merged into
+/// the run record's top level when given.
+pub fn write_run(
+    scenario: &dyn Scenario,
+    source: &Path,
+    plant: &mut dyn Plant,
+    plant_name: &str,
+    out: &Path,
+    progress: bool,
+    extra: Option<serde_json::Value>,
+) -> Result<RunWritten, HarnessError> {
+    create_out(out)?;
     let mut controller = scenario.controller();
-    let trace_path = a.out.join("trace.csv");
+    let trace_path = out.join("trace.csv");
     let mut trace = TraceWriter::create(&trace_path, scenario.system())?;
     // Closed loop: the controller's diagnostics go to control.csv, row by row with the
     // trace (docs/trace-format.md).
-    let control_path = a.out.join("control.csv");
+    let control_path = out.join("control.csv");
     let columns = controller.diagnostic_columns();
     let mut control = if columns.is_empty() {
         // An open-loop run has none; one left by an earlier run here would be stale.
@@ -61,10 +91,9 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
             "control trace",
         )?)
     };
-    let progress = !a.quiet && std::io::stderr().is_terminal();
     let outcome = simulate(
         &scenario.grid(),
-        plant.as_mut(),
+        plant,
         controller.as_mut(),
         progress,
         |s, u, c| {
@@ -82,9 +111,8 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
             drop(trace);
             drop(control);
             return Err(HarnessError::Other(format!(
-                "{}: {} plant: {e}\n(the partial trace is in {failed}; {} was not touched)",
-                a.scenario.display(),
-                a.plant.name(),
+                "{}: {plant_name} plant: {e}\n(the partial trace is in {failed}; {} was not touched)",
+                source.display(),
                 trace_path.display()
             )));
         }
@@ -95,33 +123,98 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
     if let Some(c) = control {
         c.finish()?;
     }
-    write_json_atomic(
-        &a.out.join("run.json"),
-        &record(scenario, a.plant.name(), &outcome, rows),
-    )?;
-    finish(
-        &a,
-        scenario.name(),
-        (outcome.steps, outcome.wall_seconds, scenario.duration()),
-        &trace_path,
+    let mut value = record(scenario, plant_name, &outcome, rows);
+    if let (serde_json::Value::Object(v), Some(serde_json::Value::Object(x))) = (&mut value, extra)
+    {
+        v.extend(x);
+    }
+    write_json_atomic(&out.join("run.json"), &value)?;
+    Ok(RunWritten {
+        steps: outcome.steps,
+        wall_seconds: outcome.wall_seconds,
+        trace: trace_path,
         closed_loop,
-    )
+    })
+}
+
+/// Runs it.
+pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
+    let scenario = crate::load_scenario(&a.scenario)?;
+    let scenario = scenario.as_ref();
+    for (i, k) in a.plant.iter().enumerate() {
+        if a.plant[..i].contains(k) {
+            return Err(HarnessError::Other(format!(
+                "--plant: `{}` is listed twice",
+                k.name()
+            )));
+        }
+    }
+    // One plant writes into DIR itself, as always; several into DIR/<plant>/ each.
+    let dirs: Vec<PathBuf> = if a.plant.len() == 1 {
+        vec![a.out.clone()]
+    } else {
+        a.plant.iter().map(|k| a.out.join(k.name())).collect()
+    };
+    if a.replay {
+        // Checked before simulating, not after minutes of it.
+        ReplayOptions {
+            fps: a.fps,
+            interpolate: false,
+        }
+        .check()?;
+    }
+    for (kind, dir) in a.plant.iter().zip(&dirs) {
+        create_out(dir)?;
+        let mut plant = scenario.build_plant(*kind)?;
+        let progress = !a.quiet && std::io::stderr().is_terminal();
+        let w = write_run(
+            scenario,
+            &a.scenario,
+            plant.as_mut(),
+            kind.name(),
+            dir,
+            progress,
+            None,
+        )?;
+        finish(
+            &a,
+            kind.name(),
+            dir,
+            scenario.name(),
+            (w.steps, w.wall_seconds, scenario.duration()),
+            &w.trace,
+            w.closed_loop,
+        )?;
+    }
+    if a.replay {
+        let s = crate::replay::write(
+            &dirs,
+            &a.out.join("replay.html"),
+            &ReplayOptions {
+                fps: a.fps,
+                interpolate: false,
+            },
+        )?;
+        eprintln!("{}", crate::cli::replay::describe(&s));
+    }
+    Ok(())
 }
 
 /// The line a finished run prints, and its plots when asked for. `timing` is (control
 /// steps, wall seconds, simulated seconds).
 fn finish(
     a: &RunArgs,
+    plant: &str,
+    dir: &Path,
     name: &str,
     timing: (usize, f64, f64),
-    trace_path: &std::path::Path,
+    trace_path: &Path,
     closed_loop: bool,
 ) -> Result<(), HarnessError> {
     let (steps, wall, duration) = timing;
     let factor = duration / wall.max(1e-12);
     eprintln!(
-        "{name}: {steps} steps on the {} plant in {wall:.3} s ({}× real time); wrote {}{} and run.json",
-        a.plant.name(),
+        "{name}: {steps} steps on the {plant} plant in {wall:.3} s ({}× real time); wrote {}{} and run.json",
         if factor >= 10.0 {
             format!("{factor:.0}")
         } else {
@@ -131,11 +224,11 @@ fn finish(
         if closed_loop { ", control.csv" } else { "" }
     );
     if a.plots {
-        let written = crate::plot::plot_dir(&a.out, None)?;
+        let written = crate::plot::plot_dir(dir, None)?;
         eprintln!(
             "wrote {} plots to {}",
             written.len(),
-            a.out.join("plots").display()
+            dir.join("plots").display()
         );
     }
     Ok(())
