@@ -122,6 +122,7 @@
     canvas.getContext('experimental-webgl', { antialias: true, alpha: false, preserveDrawingBuffer: true });
   if (!gl) {
     var fail = document.getElementById('failure');
+    document.body.classList.add('bare');
     fail.hidden = false;
     fail.textContent = 'This browser gives the page no WebGL context, so the replay cannot be drawn. ' +
       'The data are in the page (script #slung-data).';

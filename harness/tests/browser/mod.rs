@@ -43,7 +43,10 @@ pub fn chromium_or_skip(test: &str) -> Option<PathBuf> {
             "{test}: CI=true and no Chromium found (install Debian's `chromium`, as scripts/test does, or set SLUNG_CHROMIUM)"
         ),
         None => {
-            eprintln!(
+            // Straight to the process's stderr: the test harness captures only the
+            // print macros, and a skip must show.
+            let _ = writeln!(
+                std::io::stderr(),
                 "SKIP {test}: no Chromium on PATH (chromium, chromium-browser, google-chrome) and SLUNG_CHROMIUM unset; scripts/test installs it"
             );
             None
