@@ -21,6 +21,7 @@ pub struct RunArgs {
     pub scenario: PathBuf,
     /// Which plant simulates it; several (`--plant analytic,rapier`) run one after the
     /// other, each into DIR/<plant>/.
+    #[allow(rustdoc::invalid_html_tags)] // the text is the `--help` line, shown as written
     #[arg(long, value_enum, value_delimiter = ',', default_value = "analytic")]
     pub plant: Vec<PlantKind>,
     /// Output directory (created if missing).
