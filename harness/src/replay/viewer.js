@@ -546,6 +546,12 @@
   $('fwd').addEventListener('click', function () { play(false); setFrame(state.frame + 1); });
   slider.addEventListener('input', function () { setFrame(Number(slider.value)); });
 
+  // A clicked button or switch gives the focus back, so that Space and the arrows stay
+  // the page's keys and do not press it again.
+  document.addEventListener('click', function (e) {
+    var t = e.target;
+    if (t && (t.tagName === 'BUTTON' || (t.tagName === 'INPUT' && t.type === 'checkbox'))) t.blur();
+  });
   window.addEventListener('keydown', function (e) {
     if (e.target && e.target.tagName === 'SELECT') return;
     var n = e.shiftKey ? 10 : 1, used = true;
