@@ -368,6 +368,42 @@ fn ch2_flip_vehicle_alone_replays_in_chromium() {
     let frames = b.eval("slungReplay.frameCount()").as_u64().unwrap();
     assert_eq!(frames, 21);
     positions_match(&mut b, &dirs, 0.2);
+    // The keys and the mouse, as a user presses and drags them.
+    let key = |b: &mut Browser, k: &str, code: u32| {
+        for t in ["keyDown", "keyUp"] {
+            b.call(
+                "Input.dispatchKeyEvent",
+                serde_json::json!({"type": t, "key": k, "code": k, "windowsVirtualKeyCode": code}),
+            );
+        }
+    };
+    b.eval("slungReplay.setFrame(3)");
+    key(&mut b, "ArrowRight", 39);
+    assert_eq!(b.eval("slungReplay.frame()"), Value::from(4));
+    key(&mut b, "End", 35);
+    assert_eq!(b.eval("slungReplay.frame()"), Value::from(frames - 1));
+    key(&mut b, "f", 70);
+    assert_eq!(
+        b.eval("document.getElementById('follow').checked"),
+        Value::Bool(true)
+    );
+    let before = b.eval("slungReplay.viewProjection()");
+    for (t, x) in [
+        ("mousePressed", 400),
+        ("mouseMoved", 460),
+        ("mouseReleased", 460),
+    ] {
+        b.call(
+            "Input.dispatchMouseEvent",
+            serde_json::json!({"type": t, "x": x, "y": 300, "button": "left", "buttons": 1, "clickCount": 1}),
+        );
+    }
+    b.eval("slungReplay.render()");
+    assert_ne!(
+        b.eval("slungReplay.viewProjection()"),
+        before,
+        "a drag did not orbit"
+    );
     // Play a little, then pause: the clock moved and nothing went wrong.
     b.eval("slungReplay.setTime(0); slungReplay.play()");
     std::thread::sleep(std::time::Duration::from_millis(300));
