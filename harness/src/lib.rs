@@ -11,6 +11,7 @@ pub mod output_budget;
 pub mod plants;
 pub mod plot;
 pub mod recorded_run;
+pub mod replay;
 pub mod run;
 pub mod run_record;
 pub mod scenario;

@@ -11,6 +11,8 @@ use crate::HarnessError;
 
 /// The default `--max-output`: 1 GiB.
 pub const DEFAULT_MAX_OUTPUT: &str = "1GiB";
+/// [`DEFAULT_MAX_OUTPUT`] in bytes, for runs that have no `--max-output` of their own.
+pub const DEFAULT_MAX_OUTPUT_BYTES: u64 = 1 << 30;
 
 /// A `--max-output` value: a size (`1GiB`, `500 MB`, `2e9`… bytes) or `none`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

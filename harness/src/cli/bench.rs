@@ -71,15 +71,23 @@ pub fn bench(
     let dir = tempfile_dir()?;
     let mut run_seconds = f64::INFINITY;
     for _ in 0..repeat.max(1) {
+        // As `slung run` does it: read the scenario and its model, build the plant, run
+        // and write.
         let start = Instant::now();
-        super::run::execute_quietly(super::run::RunArgs {
-            scenario: path.to_path_buf(),
-            plant,
-            out: dir.clone(),
-            quiet: true,
-            plots: false,
-            max_output: OutputLimit::None,
-        })?;
+        let s = crate::load_scenario(path)?;
+        let mut p = s.build_plant(plant)?;
+        super::run::write_run(
+            s.as_ref(),
+            p.as_mut(),
+            &super::run::RunOutput {
+                source: path,
+                plant_name: plant.name(),
+                out: &dir,
+                progress: false,
+                max_output: OutputLimit::None,
+                extra: None,
+            },
+        )?;
         run_seconds = run_seconds.min(start.elapsed().as_secs_f64());
     }
     let _ = std::fs::remove_dir_all(&dir);

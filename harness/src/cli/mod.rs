@@ -12,6 +12,7 @@ pub mod crossval;
 pub mod diff;
 pub mod model;
 pub mod plot;
+pub mod replay;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -44,6 +45,8 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Time scenarios end to end (as `slung run`) beside the plant and controller alone.
     Bench(bench::BenchArgs),
+    /// Write a 3-D replay of run directories of one model as one self-contained HTML page.
+    Replay(replay::ReplayArgs),
 }
 
 /// How a command that ran to its end came out.
@@ -76,5 +79,6 @@ pub fn execute(cli: Cli) -> Result<Verdict, crate::HarnessError> {
         Command::CheckGains(a) => check_gains::execute(a).map(Verdict::from),
         Command::Plot(a) => plot::execute(a).map(|()| Verdict::Pass),
         Command::Bench(a) => bench::execute(a).map(|()| Verdict::Pass),
+        Command::Replay(a) => replay::execute(a).map(|()| Verdict::Pass),
     }
 }

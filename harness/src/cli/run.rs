@@ -1,26 +1,30 @@
-//! `slung run SCENARIO --plant analytic|rapier --out DIR`.
+//! `slung run SCENARIO --plant analytic|rapier[,…] --out DIR [--replay]`.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
+use slung_plant::Plant;
 
 use crate::control::control_trace::ControlTraceWriter;
 use crate::output_budget::{OutputLimit, PlannedFile, DEFAULT_MAX_OUTPUT};
 use crate::plants::PlantKind;
+use crate::replay::{ReplayOptions, DEFAULT_FPS};
 use crate::run::simulate;
 use crate::run_record::{record, write_json_atomic};
 use crate::trace::TraceWriter;
-use crate::HarnessError;
+use crate::{HarnessError, Scenario};
 
 /// Arguments of `slung run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
-    /// Which plant simulates it.
-    #[arg(long, value_enum, default_value = "analytic")]
-    pub plant: PlantKind,
+    /// Which plant simulates it; several (`--plant analytic,rapier`) run one after the
+    /// other, each into DIR/<plant>/.
+    #[allow(rustdoc::invalid_html_tags)] // the text is the `--help` line, shown as written
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "analytic")]
+    pub plant: Vec<PlantKind>,
     /// Output directory (created if missing).
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -34,29 +38,59 @@ pub struct RunArgs {
     /// the free space of DIR's file system is always a limit.
     #[arg(long, default_value = DEFAULT_MAX_OUTPUT)]
     pub max_output: OutputLimit,
+    /// Also write DIR/replay.html, a 3-D replay of the run(s), the first plant drawn
+    /// solid (as `slung replay`).
+    #[arg(long)]
+    pub replay: bool,
+    /// The replay's frame budget: at most this many frames per simulated second.
+    #[arg(long, default_value_t = DEFAULT_FPS, requires = "replay")]
+    pub fps: f64,
 }
 
-/// Runs it.
-pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
-    let line = run(&a)?;
-    eprintln!("{line}");
-    plots(&a)
+/// What [`write_run`] wrote.
+#[derive(Clone, Debug)]
+pub struct RunWritten {
+    /// Control steps taken.
+    pub steps: usize,
+    /// Wall time of the loop and of writing every row until the files are in place, s.
+    pub wall_seconds: f64,
+    /// The trace.
+    pub trace: PathBuf,
+    /// True when a control.csv was written (a closed loop).
+    pub closed_loop: bool,
 }
 
-/// Runs it without printing (`slung bench`).
-pub fn execute_quietly(a: RunArgs) -> Result<(), HarnessError> {
-    run(&a).map(|_| ())
+/// Where a run writes and how: its directory, the plant's name, a progress bar, the
+/// output limit, and what to add to its run record.
+#[derive(Clone, Debug)]
+pub struct RunOutput<'a> {
+    /// The scenario file, named in messages.
+    pub source: &'a Path,
+    /// The plant's name in the record and messages.
+    pub plant_name: &'a str,
+    /// The output directory.
+    pub out: &'a Path,
+    /// Draw a progress bar.
+    pub progress: bool,
+    /// The output limit ([`crate::output_budget`]).
+    pub max_output: OutputLimit,
+    /// Merged into the run record's top level when given.
+    pub extra: Option<serde_json::Value>,
 }
 
-/// The run itself; returns the line a finished run prints.
-fn run(a: &RunArgs) -> Result<String, HarnessError> {
-    let scenario = crate::load_scenario(&a.scenario)?;
-    let scenario = scenario.as_ref();
-    create_out(&a.out)?;
-    let mut plant = scenario.build_plant(a.plant)?;
+/// Runs `scenario` on `plant` and writes `out`/trace.csv, control.csv (closed loop) and
+/// run.json. Refused before it starts when its output could exceed the limit or the free
+/// space; a run that does not finish keeps its rows as `*.failed.csv` with
+/// `run.failed.json` ([`failed_run`]).
+pub fn write_run(
+    scenario: &dyn Scenario,
+    plant: &mut dyn Plant,
+    o: &RunOutput<'_>,
+) -> Result<RunWritten, HarnessError> {
+    create_out(o.out)?;
     let mut controller = scenario.controller();
-    let trace_path = a.out.join("trace.csv");
-    let control_path = a.out.join("control.csv");
+    let trace_path = o.out.join("trace.csv");
+    let control_path = o.out.join("control.csv");
     let columns = controller.diagnostic_columns();
     let grid = scenario.grid();
     let rows = (grid.steps / grid.output_every) as u64 + 1;
@@ -72,8 +106,8 @@ fn run(a: &RunArgs) -> Result<String, HarnessError> {
             columns: columns.len() as u64,
         });
     }
-    crate::output_budget::check(&a.out, &planned, a.max_output)
-        .map_err(|e| HarnessError::scenario(&a.scenario, e.to_string()))?;
+    crate::output_budget::check(o.out, &planned, o.max_output)
+        .map_err(|e| HarnessError::scenario(o.source, e.to_string()))?;
     let mut trace = TraceWriter::create(&trace_path, scenario.system())?;
     // Closed loop: the controller's diagnostics go to control.csv, row by row with the
     // trace (docs/trace-format.md).
@@ -90,24 +124,17 @@ fn run(a: &RunArgs) -> Result<String, HarnessError> {
     } else {
         Some(ControlTraceWriter::create(&control_path, &columns)?)
     };
-    let progress = !a.quiet && std::io::stderr().is_terminal();
     let started = std::time::Instant::now();
-    let outcome = simulate(
-        &scenario.grid(),
-        plant.as_mut(),
-        controller.as_mut(),
-        progress,
-        |s, u, c| {
-            trace.write(s, u)?;
-            match (control.as_mut(), c) {
-                (Some(w), Some(row)) => w.write(row),
-                _ => Ok(()),
-            }
-        },
-    );
+    let outcome = simulate(&grid, plant, controller.as_mut(), o.progress, |s, u, c| {
+        trace.write(s, u)?;
+        match (control.as_mut(), c) {
+            (Some(w), Some(row)) => w.write(row),
+            _ => Ok(()),
+        }
+    });
     let mut outcome = match outcome {
         Ok(o) => o,
-        Err(e) => return Err(failed_run(a, scenario, e, trace, control)),
+        Err(e) => return Err(failed_run(scenario, o, e, trace, control)),
     };
     let rows = trace.rows();
     trace.finish()?;
@@ -117,16 +144,100 @@ fn run(a: &RunArgs) -> Result<String, HarnessError> {
     }
     // What the user waits for: the loop and every row on disk.
     outcome.wall_seconds = started.elapsed().as_secs_f64();
-    write_json_atomic(
-        &a.out.join("run.json"),
-        &record(scenario, a.plant.name(), &outcome, rows),
-    )?;
-    let (steps, wall, duration) = (outcome.steps, outcome.wall_seconds, scenario.duration());
+    let mut value = record(scenario, o.plant_name, &outcome, rows);
+    if let (serde_json::Value::Object(v), Some(serde_json::Value::Object(x))) =
+        (&mut value, o.extra.clone())
+    {
+        v.extend(x);
+    }
+    write_json_atomic(&o.out.join("run.json"), &value)?;
+    Ok(RunWritten {
+        steps: outcome.steps,
+        wall_seconds: outcome.wall_seconds,
+        trace: trace_path,
+        closed_loop,
+    })
+}
+
+/// Runs it.
+pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
+    let scenario = crate::load_scenario(&a.scenario)?;
+    let scenario = scenario.as_ref();
+    for (i, k) in a.plant.iter().enumerate() {
+        if a.plant[..i].contains(k) {
+            return Err(HarnessError::Other(format!(
+                "--plant: `{}` is listed twice",
+                k.name()
+            )));
+        }
+    }
+    // One plant writes into DIR itself, as always; several into DIR/<plant>/ each.
+    let dirs: Vec<PathBuf> = if a.plant.len() == 1 {
+        vec![a.out.clone()]
+    } else {
+        a.plant.iter().map(|k| a.out.join(k.name())).collect()
+    };
+    if a.replay {
+        // Checked before simulating, not after minutes of it.
+        ReplayOptions {
+            fps: a.fps,
+            interpolate: false,
+        }
+        .check()?;
+    }
+    for (kind, dir) in a.plant.iter().zip(&dirs) {
+        let mut plant = scenario.build_plant(*kind)?;
+        let w = write_run(
+            scenario,
+            plant.as_mut(),
+            &RunOutput {
+                source: &a.scenario,
+                plant_name: kind.name(),
+                out: dir,
+                progress: !a.quiet && std::io::stderr().is_terminal(),
+                max_output: a.max_output,
+                extra: None,
+            },
+        )?;
+        finish(
+            &a,
+            kind.name(),
+            dir,
+            scenario.name(),
+            (w.steps, w.wall_seconds, scenario.duration()),
+            &w.trace,
+            w.closed_loop,
+        )?;
+    }
+    if a.replay {
+        let s = crate::replay::write(
+            &dirs,
+            &a.out.join("replay.html"),
+            &ReplayOptions {
+                fps: a.fps,
+                interpolate: false,
+            },
+        )?;
+        eprintln!("{}", crate::cli::replay::describe(&s));
+    }
+    Ok(())
+}
+
+/// The line a finished run prints, and its plots when asked for. `timing` is (control
+/// steps, wall seconds, simulated seconds).
+fn finish(
+    a: &RunArgs,
+    plant: &str,
+    dir: &Path,
+    name: &str,
+    timing: (usize, f64, f64),
+    trace_path: &Path,
+    closed_loop: bool,
+) -> Result<(), HarnessError> {
+    let (steps, wall, duration) = timing;
     let factor = duration / wall.max(1e-12);
-    Ok(format!(
-        "{}: {steps} steps on the {} plant in {wall:.3} s ({}× real time); wrote {}{} and run.json",
-        scenario.name(),
-        a.plant.name(),
+    eprintln!(
+        "{name}: {steps} steps on the {plant} plant in {wall:.3} s ({}× real time); wrote {}{} and run.json",
         if factor >= 10.0 {
             format!("{factor:.0}")
         } else {
@@ -134,17 +245,13 @@ fn run(a: &RunArgs) -> Result<String, HarnessError> {
         },
         trace_path.display(),
         if closed_loop { ", control.csv" } else { "" }
-    ))
-}
-
-/// The plots of a finished run, when asked for.
-fn plots(a: &RunArgs) -> Result<(), HarnessError> {
+    );
     if a.plots {
-        let written = crate::plot::plot_dir(&a.out, None)?;
+        let written = crate::plot::plot_dir(dir, None)?;
         eprintln!(
             "wrote {} plots to {}",
             written.len(),
-            a.out.join("plots").display()
+            dir.join("plots").display()
         );
     }
     Ok(())
@@ -155,8 +262,8 @@ fn plots(a: &RunArgs) -> Result<(), HarnessError> {
 /// earlier complete outputs untouched and no hidden partial file. An interruption keeps
 /// its own error, so that the process exits 130 / 143.
 fn failed_run(
-    a: &RunArgs,
-    scenario: &dyn crate::Scenario,
+    scenario: &dyn Scenario,
+    o: &RunOutput<'_>,
     error: HarnessError,
     trace: TraceWriter,
     control: Option<ControlTraceWriter>,
@@ -171,11 +278,12 @@ fn failed_run(
     if let Some(c) = &control_failed {
         kept.push_str(&format!(" and {}", c.display()));
     }
+    let interrupted = matches!(error, HarnessError::Interrupted { .. });
     let record = serde_json::json!({
         "slung_version": env!("CARGO_PKG_VERSION"),
-        "plant": a.plant.name(),
+        "plant": o.plant_name,
         "scenario": scenario.resolved_json(),
-        "status": if matches!(error, HarnessError::Interrupted { .. }) { "interrupted" } else { "failed" },
+        "status": if interrupted { "interrupted" } else { "failed" },
         "error": error.to_string(),
         "trace_rows": rows,
         "kept": {
@@ -183,27 +291,27 @@ fn failed_run(
             "control": control_failed.as_ref().map(|c| c.display().to_string()),
         },
     });
-    let record_path = a.out.join("run.failed.json");
+    let record_path = o.out.join("run.failed.json");
     if let Err(e) = write_json_atomic(&record_path, &record) {
         kept.push_str(&format!(" (and {e})"));
     } else {
         kept.push_str(&format!(", the record in {}", record_path.display()));
     }
-    let untouched = format!("{} was not touched", a.out.join("trace.csv").display());
+    let untouched = format!("{} was not touched", o.out.join("trace.csv").display());
     match error {
         e @ HarnessError::Interrupted { .. } => {
-            eprintln!("{}: {e}; kept {kept}; {untouched}", a.scenario.display());
+            eprintln!("{}: {e}; kept {kept}; {untouched}", o.source.display());
             e
         }
         e => HarnessError::Other(format!(
             "{}: {} plant: {e}\n(kept {kept}; {untouched})",
-            a.scenario.display(),
-            a.plant.name(),
+            o.source.display(),
+            o.plant_name,
         )),
     }
 }
 
-fn create_out(dir: &std::path::Path) -> Result<(), HarnessError> {
+fn create_out(dir: &Path) -> Result<(), HarnessError> {
     std::fs::create_dir_all(dir).map_err(|source| HarnessError::Io {
         path: dir.to_path_buf(),
         what: "cannot create the output directory",
