@@ -15,6 +15,7 @@ pub mod run;
 pub mod run_record;
 pub mod scenario;
 pub mod summary;
+pub mod sweep;
 pub mod trace;
 pub mod trace_diff;
 pub mod trace_read;

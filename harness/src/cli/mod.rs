@@ -13,6 +13,7 @@ pub mod diff;
 pub mod model;
 pub mod plot;
 pub mod run;
+pub mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -44,6 +45,9 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Time scenarios end to end (as `slung run`) beside the plant and controller alone.
     Bench(bench::BenchArgs),
+    /// Run a scenario over grids and random draws of initial conditions, model errors and
+    /// disturbances; write the outcome table (or `sweep merge` shard tables).
+    Sweep(sweep::SweepArgs),
 }
 
 /// How a command that ran to its end came out.
@@ -76,5 +80,6 @@ pub fn execute(cli: Cli) -> Result<Verdict, crate::HarnessError> {
         Command::CheckGains(a) => check_gains::execute(a).map(Verdict::from),
         Command::Plot(a) => plot::execute(a).map(|()| Verdict::Pass),
         Command::Bench(a) => bench::execute(a).map(|()| Verdict::Pass),
+        Command::Sweep(a) => sweep::execute(a).map(|()| Verdict::Pass),
     }
 }
