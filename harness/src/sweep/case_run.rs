@@ -186,7 +186,11 @@ pub fn apply(
                 }
             }
             Target::LinkMass => model.cable.iter_mut().for_each(|l| l.mass *= value),
-            Target::LinkLength => model.cable.iter_mut().for_each(|l| l.length *= value),
+            Target::LinkLength => model.cable.iter_mut().for_each(|l| {
+                // The link's centre of mass stays at the same fraction of its length.
+                l.length *= value;
+                l.center_of_mass *= value;
+            }),
             Target::DisturbanceX => s.delta_x = value * a,
             Target::DisturbanceR => s.delta_r = value * a,
         }

@@ -268,6 +268,19 @@ impl RowsFile {
     pub fn open(dir: &Path, header: &[String]) -> Result<Self, HarnessError> {
         let path = dir.join(ROWS_NAME);
         let fresh = !path.exists();
+        if !fresh {
+            // A row cut short by a crash: drop it, so the next row starts on its own line.
+            let text = std::fs::read(&path).map_err(io(&path, "reading the rows file"))?;
+            let keep = text.iter().rposition(|b| *b == b'\n').map_or(0, |i| i + 1);
+            if keep < text.len() {
+                let f = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&path)
+                    .map_err(io(&path, "opening the rows file"))?;
+                f.set_len(keep as u64)
+                    .map_err(io(&path, "truncating the rows file"))?;
+            }
+        }
         let file = std::fs::OpenOptions::new()
             .create(true)
             .append(true)
