@@ -267,3 +267,45 @@ fn the_parquet_table_reads_in_pyarrow() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// The Slurm array script, run as Slurm would run each task (the environment of
+/// `sbatch --array=1-2`, without a Slurm), then `slung sweep merge`: equal to the
+/// unsharded table. (A run under a real Slurm is not tested: docs/sweeps.md.)
+#[test]
+fn the_slurm_array_script_shards_and_merges() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = sweep_file(
+        tmp.path(),
+        "duration = 0.05\n[judge]\nsettle = 0.01\nposition = 1.0\n\
+         [[dimension]]\nkey = \"initial.x_offset\"\naxis = [0, 0, 1]\nlinspace = [-0.2, 0.2, 5]\n",
+    );
+    let whole = tmp.path().join("whole");
+    sweep::run(&s, &options(&whole)).unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/sweeps/slurm-array.sh");
+    let out = tmp.path().join("array");
+    for k in 1..=2 {
+        let status = std::process::Command::new("bash")
+            .arg(&script)
+            .arg(tmp.path().join("sweep.toml"))
+            .arg(&out)
+            .env("SLUNG", env!("CARGO_BIN_EXE_slung"))
+            .env("SLURM_ARRAY_TASK_ID", k.to_string())
+            .env("SLURM_ARRAY_TASK_COUNT", "2")
+            .env("SLURM_ARRAY_TASK_MIN", "1")
+            .env("SLURM_ARRAY_TASK_MAX", "2")
+            .status()
+            .unwrap();
+        assert!(status.success(), "task {k}");
+    }
+    let merged = tmp.path().join("merged");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_slung"))
+        .args(["sweep", "merge"])
+        .arg(out.join("shard-1"))
+        .arg(out.join("shard-2"))
+        .arg("--out")
+        .arg(&merged)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert_eq!(without_wall(&merged), without_wall(&whole));
+}
