@@ -15,12 +15,15 @@ use crate::{Rates, VectorField};
 pub(crate) struct ClosedForm;
 
 impl So3Maps for ClosedForm {
+    #[inline]
     fn exp_so3(u: &Vec3) -> Mat3 {
         exp_so3(u)
     }
+    #[inline]
     fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3 {
         exp_s2(u, q)
     }
+    #[inline]
     fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
         dexp_inv(u, w)
     }

@@ -41,6 +41,7 @@ impl Rates {
     /// `self`, the rates at an RKMK4 stage with algebra coordinates u = scale·k, turned
     /// into u̇ in place: dexp⁻¹_{−u} for the body-trivialised rotation, dexp⁻¹_u for each
     /// link, the vector parts unchanged (docs/derivation-ch3.md §6).
+    #[inline]
     pub(crate) fn correct_by_dexp_inv<M: So3Maps>(&mut self, k: &Rates, scale: f64) {
         self.r_generator = M::rotation_rate(&k.r_generator, scale, &self.r_generator);
         for i in 0..self.q_generator.len() {
@@ -63,6 +64,7 @@ impl Rates {
     }
 
     /// `out` = link `i` (`from`) moved by u = scale·self: exp(û_qᵢ) qᵢ, ωᵢ + u_ωᵢ.
+    #[inline]
     pub(crate) fn move_link<M: So3Maps>(
         &self,
         i: usize,

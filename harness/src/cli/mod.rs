@@ -14,6 +14,7 @@ pub mod model;
 pub mod plot;
 pub mod replay;
 pub mod run;
+pub mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -47,6 +48,9 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Write a 3-D replay of run directories of one model as one self-contained HTML page.
     Replay(replay::ReplayArgs),
+    /// Run a scenario over grids and random draws of initial conditions, model errors and
+    /// disturbances; write the outcome table (or `sweep merge` shard tables).
+    Sweep(sweep::SweepArgs),
 }
 
 /// How a command that ran to its end came out.
@@ -80,5 +84,6 @@ pub fn execute(cli: Cli) -> Result<Verdict, crate::HarnessError> {
         Command::Plot(a) => plot::execute(a).map(|()| Verdict::Pass),
         Command::Bench(a) => bench::execute(a).map(|()| Verdict::Pass),
         Command::Replay(a) => replay::execute(a).map(|()| Verdict::Pass),
+        Command::Sweep(a) => sweep::execute(a).map(|()| Verdict::Pass),
     }
 }
