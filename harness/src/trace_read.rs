@@ -20,15 +20,21 @@ impl Trace {
     /// Reads and checks `path`: a header starting with `t`, unique column names, every
     /// cell a number, every row complete, times strictly increasing.
     pub fn read(path: &Path) -> Result<Self, HarnessError> {
+        let file = std::fs::File::open(path).map_err(|e| {
+            HarnessError::Other(format!("{}: cannot read the trace: {e}", path.display()))
+        })?;
+        Self::from_reader(file, path)
+    }
+
+    /// Reads and checks a trace from `reader` under the same rules as [`Trace::read`];
+    /// `path` names it in errors. Any bytes give a trace or an error, never a panic
+    /// (fuzzed: docs/reliability.md).
+    pub fn from_reader(reader: impl std::io::Read, path: &Path) -> Result<Self, HarnessError> {
         let bad = |m: String| HarnessError::Other(format!("{}: {m}", path.display()));
         let mut rdr = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
-            .from_path(path)
-            .map_err(|e| match e.kind() {
-                csv::ErrorKind::Io(_) => bad(format!("cannot read the trace: {e}")),
-                _ => bad(format!("not a CSV trace: {e}")),
-            })?;
+            .from_reader(reader);
         let columns: Vec<String> = rdr
             .headers()
             .map_err(|e| bad(format!("cannot read the header: {e}")))?
