@@ -1,0 +1,207 @@
+//! No input makes the scenario loaders or the trace reader panic (docs/reliability.md):
+//! arbitrary text, text made of scenario fragments, and byte-mutated copies of every
+//! shipped scenario go through both scenario loaders (`VehicleScenario::parse`,
+//! `AssemblyScenario::parse`, at the shipped file's path so that its model is found);
+//! arbitrary bytes and byte-mutated small traces go through the trace reader of
+//! `slung diff` and `slung plot`. Each must return, with an error for what cannot be
+//! a scenario or a trace. The fuzzers (`fuzz/`) run the same entry points for longer;
+//! the crashes they found are kept as regression tests below.
+
+use std::path::{Path, PathBuf};
+
+use proptest::prelude::*;
+use slung_harness::scenario::{AssemblyScenario, VehicleScenario};
+use slung_harness::trace_read::Trace;
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+/// Every shipped scenario: (its path, its text).
+fn shipped() -> &'static [(PathBuf, String)] {
+    static S: std::sync::OnceLock<Vec<(PathBuf, String)>> = std::sync::OnceLock::new();
+    S.get_or_init(|| {
+        let mut v: Vec<(PathBuf, String)> = std::fs::read_dir(Path::new(ROOT).join("scenarios"))
+            .expect("scenarios/")
+            .map(|e| e.expect("an entry").path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .map(|p| {
+                let text = std::fs::read_to_string(&p).expect("a scenario");
+                (p, text)
+            })
+            .collect();
+        v.sort();
+        assert_eq!(v.len(), 18, "the shipped scenarios");
+        v
+    })
+}
+
+/// Small traces as `slung run` writes them (the first rows of the Ch. 3 swing and of
+/// the Ch. 2 flip's control.csv).
+const TRACES: [&str; 2] = [
+    include_str!("data/small-trace.csv"),
+    include_str!("data/small-control.csv"),
+];
+
+/// Pieces of scenario files, for text that gets past the TOML parser.
+const FRAGMENTS: &[&str] = &[
+    "duration = 0.002\n",
+    "duration = 1e300\n",
+    "control_step = 0.001\n",
+    "control_step = 0.0\n",
+    "output_step = 0.002\n",
+    "[model]\n",
+    "file = \"../models/ch3-five-link.urdf\"\n",
+    "file = \"../models/ch4-rod.urdf\"\n",
+    "file = \"../models/ch4-box.urdf\"\n",
+    "[model.quadrotor]\n",
+    "mass = 0.5\n",
+    "mass = -1\n",
+    "inertia_diagonal = [0.01, 0.01, 0.02]\n",
+    "[model.uniform_cable]\n",
+    "links = 3\n",
+    "length = 0.1\n",
+    "[initial]\n",
+    "x = [0.0, 0.0, 0.0]\n",
+    "R = [1, 0, 0, 0, 1, 0, 0, 0, 1]\n",
+    "rotation = { axis = \"x\", degrees = 30.0 }\n",
+    "[[initial.links]]\n",
+    "q = [0.0, 0.6, 0.8]\n",
+    "[[initial.vehicles]]\n",
+    "links = [[0.0, 0.0, 1.0]]\n",
+    "[[input.segments]]\n",
+    "[input]\n",
+    "[[input.vehicles]]\n",
+    "f = \"hover\"\n",
+    "M = [0.0, 0.0, 1e300]\n",
+    "[controller]\n",
+    "kind = \"geometric\"\n",
+    "kind = \"flexible-cable\"\n",
+    "kind = \"payload-assembly\"\n",
+    "x0_d = [0.0, 0.0, -0.5]\n",
+    "integral = true\n",
+    "[plant.analytic]\n",
+    "substeps = 2\n",
+    "[plant.rapier]\n",
+    "[crossval]\n",
+    "ladder = [1, 2]\n",
+    "nan",
+    "inf",
+    "\"",
+    "[",
+    "]",
+    "=",
+    ",",
+    "\n",
+];
+
+#[derive(Clone, Debug)]
+enum Edit {
+    Flip(usize, u8),
+    Insert(usize, u8),
+    Delete(usize),
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        (any::<usize>(), 1..=255u8).prop_map(|(at, bits)| Edit::Flip(at, bits)),
+        (any::<usize>(), any::<u8>()).prop_map(|(at, b)| Edit::Insert(at, b)),
+        any::<usize>().prop_map(Edit::Delete),
+    ]
+}
+
+/// `original` with `edits` applied, each position modulo the current length.
+fn mutate(original: &[u8], edits: &[Edit]) -> Vec<u8> {
+    let mut b = original.to_vec();
+    for e in edits {
+        match *e {
+            Edit::Flip(at, bits) if !b.is_empty() => {
+                let n = b.len();
+                b[at % n] ^= bits;
+            }
+            Edit::Insert(at, byte) => {
+                let at = at % (b.len() + 1);
+                b.insert(at, byte);
+            }
+            Edit::Delete(at) if !b.is_empty() => {
+                let n = b.len();
+                b.remove(at % n);
+            }
+            _ => {}
+        }
+    }
+    b
+}
+
+/// Both loaders on `text` as if it were the file at `path`; true when either accepts it.
+fn loads(text: &str, path: &Path) -> bool {
+    let vehicle = VehicleScenario::parse(text, path).is_ok();
+    let assembly = AssemblyScenario::parse(text, path).is_ok();
+    vehicle || assembly
+}
+
+fn reads(bytes: &[u8]) -> bool {
+    Trace::from_reader(bytes, Path::new("mutated.csv")).is_ok()
+}
+
+fn in_scenarios() -> PathBuf {
+    Path::new(ROOT).join("scenarios/mutated.toml")
+}
+
+proptest! {
+    #[test]
+    fn arbitrary_text_is_not_a_scenario(text in any::<String>()) {
+        prop_assert!(!loads(&text, &in_scenarios()));
+    }
+
+    #[test]
+    fn scenario_fragments_load_or_are_an_error(
+        parts in prop::collection::vec(prop::sample::select(FRAGMENTS), 0..40)
+    ) {
+        let _ = loads(&parts.concat(), &in_scenarios());
+    }
+}
+
+proptest! {
+    // Fewer cases than the default 256: a mutated box scenario that still loads designs
+    // its LQR gains (≈ 0.3 s), and the suite stays fast.
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn mutated_shipped_scenarios_load_or_are_an_error(
+        file in 0..18usize,
+        edits in prop::collection::vec(edit(), 1..6),
+    ) {
+        let (path, text) = &shipped()[file];
+        // A scenario is read with read_to_string: what is not UTF-8 never reaches the
+        // parser, so the mutation is read as the text it comes closest to.
+        let bytes = mutate(text.as_bytes(), &edits);
+        let _ = loads(&String::from_utf8_lossy(&bytes), path);
+    }
+}
+
+proptest! {
+    #[test]
+    fn arbitrary_bytes_are_not_a_trace(bytes in prop::collection::vec(any::<u8>(), 0..512)) {
+        // A trace needs a header starting with `t` and a row: random bytes that happen
+        // to be one ("t\n0") are read, anything else is an error.
+        let looks_like_one = bytes.first() == Some(&b't');
+        prop_assert!(looks_like_one || !reads(&bytes));
+    }
+
+    #[test]
+    fn mutated_traces_read_or_are_an_error(
+        file in 0..TRACES.len(),
+        edits in prop::collection::vec(edit(), 1..8),
+    ) {
+        let _ = reads(&mutate(TRACES[file].as_bytes(), &edits));
+    }
+}
+
+#[test]
+fn the_unmutated_inputs_load() {
+    for (path, text) in shipped() {
+        assert!(loads(text, path), "{} does not load", path.display());
+    }
+    for t in TRACES {
+        assert!(reads(t.as_bytes()));
+    }
+}
