@@ -231,6 +231,102 @@ fn diverging_run_keeps_the_previous_trace_and_marks_the_partial_one() {
 }
 
 #[test]
+fn huge_numbers_are_refused_with_their_key() {
+    for (from, to, key) in [
+        (
+            "mass = 0.5",
+            "mass = 1e300",
+            "model.quadrotor.mass = 1e300 is beyond ±1e15",
+        ),
+        (
+            "M = [1e-3, 0.0, 0.0]",
+            "M = [1e-3, 0.0, -2e15]",
+            "input.segments[0].M[2] = -2e15 is beyond",
+        ),
+        (
+            "x = [0.0, 0.0, 0.0]",
+            "x = [0.0, 10000000000000000, 0.0]",
+            "initial.x[1] = 10000000000000000 is beyond",
+        ),
+    ] {
+        let e = rejected(&GOOD.replace(from, to));
+        assert!(e.contains(key), "{e}");
+    }
+}
+
+#[test]
+fn an_array_where_a_table_belongs_is_refused() {
+    // serde would read these as the tables' fields in order, or as every default.
+    let e = rejected(&format!("plant = []\n{GOOD}"));
+    assert!(e.contains("plant is an array, but it is a table"), "{e}");
+    let e = rejected(&format!("{GOOD}[plant]\nrapier = [4, 1e-7]\n"));
+    assert!(
+        e.contains("plant.rapier is an array, but it is a table"),
+        "{e}"
+    );
+    let e = rejected(&GOOD.replace(
+        "[[input.segments]]\nf = \"hover\"\nM = [1e-3, 0.0, 0.0]",
+        "[input]\nsegments = [[0.0, 1.0, [0.0, 0.0, 0.0]]]",
+    ));
+    assert!(e.contains("input.segments[0] is not a table"), "{e}");
+}
+
+#[test]
+fn plant_steps_beyond_the_limit_are_refused() {
+    // 50 control steps of 10¹⁰ substeps: a run that would not end.
+    for (table, key) in [
+        (
+            "[plant.analytic]\nsubsteps = 10000000000\n",
+            "plant.analytic.substeps",
+        ),
+        (
+            "[plant.rapier]\nsubsteps = 10000000000\n",
+            "plant.rapier.substeps",
+        ),
+        ("[crossval]\nladder = [1, 10000000000]\n", "crossval.ladder"),
+    ] {
+        let e = rejected(&format!("{GOOD}{table}"));
+        assert!(
+            e.contains(&format!("{key} = 10000000000 at 50 control steps")),
+            "{e}"
+        );
+    }
+    let e = rejected(&GOOD.replace(
+        "[[model.cable]]\nmass = 0.1\nlength = 0.1\n[[model.cable]]\nmass = 0.1\nlength = 0.1\n",
+        "[model.uniform_cable]\nlinks = 1000000000\nmass = 0.1\nlength = 0.1\n",
+    ));
+    assert!(e.contains("model.uniform_cable.links = 1000000000"), "{e}");
+}
+
+#[test]
+fn inline_model_errors_name_their_key() {
+    for (from, to, key) in [
+        ("mass = 0.5", "mass = -0.5", "model.quadrotor.mass"),
+        (
+            "inertia_diagonal = [0.557e-2, 0.557e-2, 1.05e-2]",
+            "inertia_diagonal = [0.557e-2, 0.557e-2, 2.05e-2]",
+            "model.quadrotor.inertia_diagonal",
+        ),
+        (
+            "inertia_diagonal = [0.557e-2, 0.557e-2, 1.05e-2]",
+            "inertia_diagonal = [0.557e-2, 0.557e-2, 1.05e-2]\n\
+             rotors = { arm_length = -0.1, torque_coefficient = 0.01, thrust_max = 3 }",
+            "model.quadrotor.rotors.arm_length",
+        ),
+        (
+            "[[model.cable]]\nmass = 0.1\nlength = 0.1\n[[model.cable]]\nmass = 0.1\nlength = 0.1",
+            "[[model.cable]]\nmass = 0.1\nlength = 0.1\n[[model.cable]]\nmass = 0.1\nlength = 0.0",
+            "model.cable[1].length",
+        ),
+    ] {
+        let text = GOOD.replace(from, to);
+        assert_ne!(text, GOOD, "{from}");
+        let e = rejected(&text);
+        assert!(e.contains(key), "{e}");
+    }
+}
+
+#[test]
 fn missing_scenario_file_is_reported() {
     let o = slung(&["run", "/nonexistent/scenario.toml"]);
     let err = String::from_utf8_lossy(&o.stderr);

@@ -28,3 +28,11 @@ pub use vehicle_model::{CableLink, Quadrotor, Rotors, VehicleModel};
 
 /// Standard gravity used throughout the thesis and slung, m/s².
 pub const GRAVITY: f64 = 9.81;
+
+/// The largest magnitude of a number slung reads from a file (a URDF or a scenario):
+/// 1e15. Every quantity of these models in SI units is many orders of magnitude below
+/// it, and the plants and controllers form products of several of them (squares of
+/// rates and norms, gains times errors, mass matrices), which stay far from the f64
+/// overflow at 1.8e308 below it; 1e300 passes a finiteness check and makes the first
+/// step overflow. A larger number is refused, naming its key or element.
+pub const MAX_MAGNITUDE: f64 = 1e15;

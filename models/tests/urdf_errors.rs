@@ -154,6 +154,25 @@ fn non_finite_mass() {
 }
 
 #[test]
+fn huge_numbers_are_refused() {
+    // Finite, but past what the plants can multiply: 1e300 kg overflows the first step.
+    rejects(&[
+        (
+            "huge-mass.urdf",
+            r#"<mass value="0.1"/>"#,
+            r#"<mass value="1e300"/>"#,
+            &["link \"rope\"", "mass", "1e300 is beyond ±1e15"],
+        ),
+        (
+            "huge-origin.urdf",
+            r#"<mass value="0.1"/>"#,
+            r#"<mass value="1e16"/>"#,
+            &["link \"rope\"", "mass", "1e16 is beyond"],
+        ),
+    ]);
+}
+
+#[test]
 fn non_numeric_mass() {
     rejects(&[(
         "nonnumeric-mass.urdf",
@@ -338,7 +357,13 @@ fn branching_tree() {
     </inertial>
   </link>
 </robot>"#,
-        &["link \"quad\"", "2 child joints", "one chain"],
+        &[
+            "link \"quad\"",
+            "2 child joints",
+            "one chain",
+            // The shape of an assembly without its marker.
+            "<slung:assembly>",
+        ],
     )]);
 }
 

@@ -115,8 +115,20 @@ pub fn resolve(
                 link_rates: w("q_omega", l.q_omega, d.link_rates)?,
                 input: w("r", l.r, d.input)?,
             };
-            FlexibleCableController::lqr(model, x_d, &weights, integral, attitude)
-                .map_err(|e| format!("{}: LQR design failed: {e}", k("gains")))?
+            FlexibleCableController::lqr(model, x_d, &weights, integral, attitude).map_err(|e| {
+                format!(
+                    "{} = \"lqr\": LQR design failed with the weights \
+                         controller.lqr.q_x = {}, controller.lqr.q_q = {}, \
+                         controller.lqr.q_v = {}, controller.lqr.q_omega = {}, \
+                         controller.lqr.r = {}: {e}",
+                    k("gains"),
+                    weights.position,
+                    weights.links,
+                    weights.velocity,
+                    weights.link_rates,
+                    weights.input
+                )
+            })?
         }
         other => {
             return Err(format!(

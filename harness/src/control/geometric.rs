@@ -204,7 +204,7 @@ fn resolve_phase(
                 other => {
                     unused(
                         &[(k("position"), p.position.is_some())],
-                        "in attitude mode unless thrust = \"track\"",
+                        &format!("in attitude mode unless {} = \"track\"", k("thrust")),
                     )?;
                     match other {
                         None => ThrustPolicy::Constant(mass * GRAVITY),

@@ -84,10 +84,29 @@ where
     pub fn parse(text: &str, path: &Path) -> Result<(Self, Header), HarnessError> {
         let err = |m: String| HarnessError::scenario(path, m);
         let file: Self = toml::from_str(text).map_err(|e| err(toml_message(&e)))?;
+        // The text is TOML (it just deserialised): every number and table in it, by key.
+        if let Ok(raw) = toml::from_str::<toml::Table>(text) {
+            check_raw(&raw, "", "").map_err(&err)?;
+        }
         let (steps, output_every) =
             time_grid(file.duration, file.control_step, file.output_step).map_err(&err)?;
         check_rapier(&file.plant.rapier).map_err(&err)?;
         check_crossval(&file.crossval).map_err(&err)?;
+        check_plant_steps(
+            steps,
+            &[
+                ("plant.analytic.substeps", file.plant.analytic.substeps()),
+                ("plant.rapier.substeps", Some(file.plant.rapier.substeps)),
+                (
+                    "crossval.ladder",
+                    file.crossval
+                        .ladder
+                        .as_ref()
+                        .and_then(|l| l.iter().max().copied()),
+                ),
+            ],
+        )
+        .map_err(&err)?;
         let header = Header {
             name: scenario_name(file.name.as_deref(), path),
             description: file.description.clone().unwrap_or_default(),
@@ -180,7 +199,10 @@ fn time_grid(
         ));
     }
     let steps = grid_count(duration, control_step).ok_or_else(|| {
-        format!("duration {duration} s is not a whole number of control steps of {control_step} s")
+        format!(
+            "duration {duration} s is not a whole number of control steps (control_step = \
+             {control_step} s)"
+        )
     })?;
     let output_every = match output_step {
         None => 1,
@@ -191,10 +213,114 @@ fn time_grid(
             }
             grid_count(o, control_step).ok_or_else(|| {
                 format!(
-                    "output_step {o} s is not a whole number of control steps of {control_step} s"
+                    "output_step {o} s is not a whole number of control steps (control_step \
+                     = {control_step} s)"
                 )
             })?
         }
     };
     Ok((steps, output_every))
+}
+
+/// The tables of a scenario file of either kind, by key without indices. serde reads a
+/// table from an array of its values in field order (`plant.rapier = [4, 1e-7]`, and
+/// `plant = []` as every default), which no one writing TOML means: an array where
+/// one of these is expected is refused.
+const TABLES: [&str; 20] = [
+    "model",
+    "model.quadrotor",
+    "model.quadrotor.rotors",
+    "model.uniform_cable",
+    "initial",
+    "initial.rotation",
+    "initial.vehicles.rotation",
+    "disturbance",
+    "input",
+    "controller",
+    "controller.lqr",
+    "controller.phases.attitude",
+    "controller.phases.attitude.roll",
+    "controller.phases.attitude.pitch",
+    "controller.phases.attitude.yaw",
+    "controller.phases.position",
+    "plant",
+    "plant.analytic",
+    "plant.rapier",
+    "crossval",
+];
+
+/// The arrays of tables (`[[initial.links]]`, …): each entry must be a table.
+const TABLE_ARRAYS: [&str; 7] = [
+    "model.cable",
+    "initial.links",
+    "initial.vehicles",
+    "disturbance.vehicles",
+    "input.segments",
+    "input.vehicles",
+    "controller.phases",
+];
+
+/// Every number of a scenario file within ±[`slung_models::MAX_MAGNITUDE`], and every
+/// table a table ([`TABLES`], [`TABLE_ARRAYS`]), or the first key that is
+/// not, named as the loaders name keys (`initial.vehicles[1].links[0][2]`). `prefix` is
+/// the key of `table`, `shape` the same without indices. NaN and infinities are left to
+/// the checks of each key, which name them too.
+fn check_raw(table: &toml::Table, prefix: &str, shape: &str) -> Result<(), String> {
+    for (k, v) in table {
+        let join = |p: &str| {
+            if p.is_empty() {
+                k.clone()
+            } else {
+                format!("{p}.{k}")
+            }
+        };
+        check_value(v, &join(prefix), &join(shape))?;
+    }
+    Ok(())
+}
+
+fn check_value(v: &toml::Value, key: &str, shape: &str) -> Result<(), String> {
+    let limit = slung_models::MAX_MAGNITUDE;
+    let beyond = |shown: String| {
+        Err(format!(
+            "{key} = {shown} is beyond ±{limit:e}, the largest magnitude slung reads (every \
+             quantity of these models is far below it)"
+        ))
+    };
+    let is_table = TABLES.contains(&shape);
+    match v {
+        toml::Value::Float(f) if f.is_finite() && f.abs() > limit => beyond(format!("{f:e}")),
+        toml::Value::Integer(i) if (*i as f64).abs() > limit => beyond(i.to_string()),
+        toml::Value::Array(_) if is_table => Err(format!(
+            "{key} is an array, but it is a table: write [{shape}] and its keys"
+        )),
+        toml::Value::Array(a) => a.iter().enumerate().try_for_each(|(i, e)| {
+            let key = format!("{key}[{i}]");
+            if TABLE_ARRAYS.contains(&shape) && !e.is_table() {
+                return Err(format!(
+                    "{key} is not a table: each entry of {shape} is a [[{shape}]] table"
+                ));
+            }
+            check_value(e, &key, shape)
+        }),
+        toml::Value::Table(t) => check_raw(t, key, shape),
+        _ => Ok(()),
+    }
+}
+
+/// Every plant runs at most [`MAX_STEPS`] of its own steps: control steps times the
+/// substeps of `[plant.analytic]`, `[plant.rapier]` and the largest rung of the
+/// `[crossval]` ladder, each (key, value) when given.
+fn check_plant_steps(steps: usize, substeps: &[(&str, Option<usize>)]) -> Result<(), String> {
+    for (key, s) in substeps {
+        let Some(s) = *s else { continue };
+        let total = steps as f64 * s as f64;
+        if total > MAX_STEPS {
+            return Err(format!(
+                "{key} = {s} at {steps} control steps is {total:.3e} plant steps, more than \
+                 the {MAX_STEPS:e} slung runs"
+            ));
+        }
+    }
+    Ok(())
 }

@@ -12,6 +12,11 @@ pub(crate) struct AnalyticSection {
 }
 
 impl AnalyticSection {
+    /// `substeps` as written.
+    pub(crate) fn substeps(&self) -> Option<usize> {
+        self.substeps
+    }
+
     /// Writes the given substeps and solver (of the plant's own solver type) into the
     /// plant's defaults, or says which key is wrong.
     pub(crate) fn apply<S>(&self, substeps: &mut usize, solver: &mut S) -> Result<(), String>

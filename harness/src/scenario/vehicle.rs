@@ -181,7 +181,13 @@ impl VehicleScenario {
         let (file, header) = File::parse(text, path)?;
 
         let (model, model_source) = resolve_model(&file.model, path)?;
-        model.validate().map_err(|e| err(format!("[model] {e}")))?;
+        model.validate().map_err(|e| {
+            if model_source == INLINE {
+                err(format!("{}: {e}", inline_key(&e, &model, &file.model)))
+            } else {
+                err(format!("[model] {e}"))
+            }
+        })?;
 
         let initial = resolve_initial(&file.initial, &model).map_err(&err)?;
         initial
@@ -286,6 +292,13 @@ fn resolve_model(
         if u.links == 0 {
             return Err(err("model.uniform_cable.links must be at least 1".into()));
         }
+        if u.links > MAX_UNIFORM_LINKS {
+            return Err(err(format!(
+                "model.uniform_cable.links = {} is more than the {MAX_UNIFORM_LINKS} links an \
+                 inline cable may have (write a longer cable as a URDF file with `slung model`)",
+                u.links
+            )));
+        }
         links = vec![(None, u.mass, u.length, u.inertia); u.links];
     }
     let n = links.len();
@@ -318,7 +331,59 @@ fn resolve_model(
         quadrotor,
         cable,
     };
-    Ok((model, "inline".into()))
+    Ok((model, INLINE.into()))
+}
+
+/// `model_source` of an inline model.
+const INLINE: &str = "inline";
+
+/// The most links `[model.uniform_cable]` makes: beyond it one number in a file would
+/// ask for gigabytes (the analytic plant takes ≈ 30 µs a step at 100 links).
+const MAX_UNIFORM_LINKS: usize = 100_000;
+
+/// The key of an inline model that a model error is about (`model.quadrotor.mass`,
+/// `model.quadrotor.rotors.arm_length`, `model.cable[2].length`, …).
+fn inline_key(e: &slung_models::ModelError, model: &VehicleModel, m: &ModelSection) -> String {
+    use slung_models::ModelError;
+    let (element, what) = match e {
+        ModelError::NotPositive {
+            element, quantity, ..
+        } => (element, *quantity),
+        ModelError::BadInertia { element, .. } => (element, "inertia"),
+        ModelError::Invalid { element, problem } if problem.contains("thrust range") => {
+            (element, "rotor thrust range")
+        }
+        ModelError::Invalid { element, .. } => (element, ""),
+        _ => return "[model]".into(),
+    };
+    if *element == model.quadrotor.name {
+        let inertia = match m.quadrotor.as_ref().map(|q| q.inertia.is_some()) {
+            Some(true) => "model.quadrotor.inertia",
+            _ => "model.quadrotor.inertia_diagonal",
+        };
+        return match what {
+            "mass" => "model.quadrotor.mass",
+            "inertia" => inertia,
+            "rotor arm length" => "model.quadrotor.rotors.arm_length",
+            "rotor torque coefficient" => "model.quadrotor.rotors.torque_coefficient",
+            "rotor thrust limit" => "model.quadrotor.rotors.thrust_max",
+            "rotor thrust range" => "model.quadrotor.rotors.thrust_min",
+            _ => "model.quadrotor",
+        }
+        .into();
+    }
+    let Some(i) = model.cable.iter().position(|l| &l.name == element) else {
+        return "[model]".into();
+    };
+    let table = if m.uniform_cable.is_some() {
+        "model.uniform_cable".to_string()
+    } else {
+        format!("model.cable[{i}]")
+    };
+    match what {
+        "mass" | "length" | "inertia" => format!("{table}.{what}"),
+        _ => table,
+    }
 }
 
 fn resolve_initial(s: &InitialSection, model: &VehicleModel) -> Result<State, String> {
@@ -356,10 +421,25 @@ fn resolve_initial(s: &InitialSection, model: &VehicleModel) -> Result<State, St
             .iter()
             .enumerate()
             .map(|(i, l)| {
-                Ok(LinkState {
-                    q: vec3(&format!("initial.links[{i}].q"), Some(l.q))?,
-                    omega: vec3(&format!("initial.links[{i}].omega"), Some(l.omega))?,
-                })
+                let key = format!("initial.links[{i}]");
+                let q = vec3(&format!("{key}.q"), Some(l.q))?;
+                let omega = vec3(&format!("{key}.omega"), Some(l.omega))?;
+                // The state's own check (below) says the same without the key.
+                let link = format!("link {} (\"{}\")", i + 1, model.cable[i].name);
+                let e = (q.norm() - 1.0).abs();
+                if e > INITIAL_STATE_TOLERANCE {
+                    return Err(format!(
+                        "{key}.q of {link} is not a unit vector (|‖q‖ − 1| = {e:.3e})"
+                    ));
+                }
+                let along = q.dot(&omega);
+                if along.abs() > INITIAL_STATE_TOLERANCE * (1.0 + omega.norm()) {
+                    return Err(format!(
+                        "{key}.omega of {link} is not tangent to its q (q·ω = {along:.3e}): \
+                         the link angular velocity must be perpendicular to the link"
+                    ));
+                }
+                Ok(LinkState { q, omega })
             })
             .collect::<Result<Vec<_>, String>>()?
     };

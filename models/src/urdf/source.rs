@@ -355,10 +355,14 @@ pub(crate) fn triple(v: &str) -> Result<[f64; 3], String> {
     Ok(out)
 }
 
-/// One finite number.
+/// One finite number of magnitude at most [`crate::MAX_MAGNITUDE`].
 pub(crate) fn parse_finite(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
+        Ok(v) if v.is_finite() && v.abs() <= crate::MAX_MAGNITUDE => Ok(v),
+        Ok(v) if v.is_finite() => Err(format!(
+            "{v:e} is beyond ±{:e}, the largest magnitude slung reads",
+            crate::MAX_MAGNITUDE
+        )),
         Ok(v) => Err(format!("{v} is not a finite number")),
         Err(_) => Err(format!("\"{}\" is not a number", s.trim())),
     }

@@ -57,14 +57,19 @@ struct Structure {
 /// Orders the links of `robot` into the vehicle chain.
 pub(crate) fn chain(robot: &urdf_rs::Robot, ix: &Index) -> Result<Chain, ModelError> {
     let s = structure(robot, ix, "quadrotor")?;
-    let steps = cable_below(
-        robot,
-        ix,
-        &s,
-        s.root,
-        "a slung vehicle is one chain of cable links below the quadrotor, so each link has \
-         at most one joint below it",
-    )?;
+    const ONE_CHAIN: &str = "a slung vehicle is one chain of cable links below the quadrotor, \
+                             so each link has at most one joint below it";
+    // A root with several cables is the shape of an assembly whose marker is missing.
+    let why = if s.child_joints[s.root].len() > 1 {
+        format!(
+            "{ONE_CHAIN}; several quadrotors carrying this link as their payload are an \
+             assembly, which the file marks with a <slung:assembly> element \
+             (models/README.md)"
+        )
+    } else {
+        ONE_CHAIN.to_string()
+    };
+    let steps = cable_below(robot, ix, &s, s.root, &why)?;
     Ok(Chain {
         root: s.root,
         steps,
