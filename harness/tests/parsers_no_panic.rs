@@ -93,43 +93,9 @@ const FRAGMENTS: &[&str] = &[
     "\n",
 ];
 
-#[derive(Clone, Debug)]
-enum Edit {
-    Flip(usize, u8),
-    Insert(usize, u8),
-    Delete(usize),
-}
-
-fn edit() -> impl Strategy<Value = Edit> {
-    prop_oneof![
-        (any::<usize>(), 1..=255u8).prop_map(|(at, bits)| Edit::Flip(at, bits)),
-        (any::<usize>(), any::<u8>()).prop_map(|(at, b)| Edit::Insert(at, b)),
-        any::<usize>().prop_map(Edit::Delete),
-    ]
-}
-
-/// `original` with `edits` applied, each position modulo the current length.
-fn mutate(original: &[u8], edits: &[Edit]) -> Vec<u8> {
-    let mut b = original.to_vec();
-    for e in edits {
-        match *e {
-            Edit::Flip(at, bits) if !b.is_empty() => {
-                let n = b.len();
-                b[at % n] ^= bits;
-            }
-            Edit::Insert(at, byte) => {
-                let at = at % (b.len() + 1);
-                b.insert(at, byte);
-            }
-            Edit::Delete(at) if !b.is_empty() => {
-                let n = b.len();
-                b.remove(at % n);
-            }
-            _ => {}
-        }
-    }
-    b
-}
+#[path = "../../models/tests/support/byte_edits.rs"]
+mod byte_edits;
+use byte_edits::{edit, mutate};
 
 /// Both loaders on `text` as if it were the file at `path`; true when either accepts it.
 fn loads(text: &str, path: &Path) -> bool {
