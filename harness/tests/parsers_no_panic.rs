@@ -5,7 +5,7 @@
 //! arbitrary bytes and byte-mutated small traces go through the trace reader of
 //! `slung diff` and `slung plot`. Each must return, with an error for what cannot be
 //! a scenario or a trace. The fuzzers (`fuzz/`) run the same entry points for longer;
-//! the crashes they found are kept as regression tests below.
+//! what they measured is in docs/reliability.md.
 
 use std::path::{Path, PathBuf};
 

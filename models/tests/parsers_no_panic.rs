@@ -1,8 +1,8 @@
 //! No input makes the URDF loaders panic (docs/reliability.md): arbitrary text, text
 //! made of URDF and slung-extension fragments, and byte-mutated copies of every shipped
 //! URDF go through both loaders and `urdf_kind_of`, which must return (an error, for
-//! anything that is not a whole URDF). The crashes the fuzzers found are kept in
-//! `fuzz_regressions.rs`; the fuzzers themselves are in `fuzz/`.
+//! anything that is not a whole URDF). The fuzzers (`fuzz/`) run the same entry points
+//! for longer; what they measured is in docs/reliability.md.
 
 use proptest::prelude::*;
 use slung_models::{parse_assembly_urdf, parse_urdf, urdf_kind_of};
