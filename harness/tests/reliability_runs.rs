@@ -351,3 +351,30 @@ fn a_full_disk_is_an_error_naming_the_file_and_loses_nothing() {
         hidden_partials(&out)
     );
 }
+
+#[test]
+fn an_interrupted_crossval_exits_130() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = write(dir.path(), "box.toml", &box_closed_loop(10.0));
+    let out = dir.path().join("cv");
+    let mut child = spawn(&[
+        "crossval",
+        sc.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    // The study is under way (the box's engine ladder takes tens of seconds).
+    std::thread::sleep(Duration::from_secs(3));
+    assert!(child.try_wait().unwrap().is_none(), "crossval ended early");
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let start = Instant::now();
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        start.elapsed() < Duration::from_secs(30),
+        "slow to stop: {err}"
+    );
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted by SIGINT"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
