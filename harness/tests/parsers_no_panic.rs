@@ -3,14 +3,19 @@
 //! shipped scenario go through both scenario loaders (`VehicleScenario::parse`,
 //! `AssemblyScenario::parse`, at the shipped file's path so that its model is found);
 //! arbitrary bytes and byte-mutated small traces go through the trace reader of
-//! `slung diff` and `slung plot`. Each must return, with an error for what cannot be
-//! a scenario or a trace. The fuzzers (`fuzz/`) run the same entry points for longer;
-//! what they measured is in docs/reliability.md.
+//! `slung diff` and `slung plot`; arbitrary text and byte-mutated copies of every
+//! shipped sweep go through the sweep loader (`Sweep::parse`), and byte-mutated run
+//! records and traces through the replay's checks and page (`RunDir::from_parts`,
+//! `replay::build_from_runs`). Each must return, with an error for what cannot be a
+//! scenario, a trace, a sweep or a run. The fuzzers (`fuzz/`) run the same entry points
+//! for longer; what they measured is in docs/reliability.md.
 
 use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
+use slung_harness::replay::{build_from_runs, ReplayOptions, RunDir};
 use slung_harness::scenario::{AssemblyScenario, VehicleScenario};
+use slung_harness::sweep::Sweep;
 use slung_harness::trace_read::Trace;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -40,6 +45,42 @@ const TRACES: [&str; 2] = [
     include_str!("data/small-trace.csv"),
     include_str!("data/small-control.csv"),
 ];
+
+/// Every shipped sweep: (its path, its text).
+fn shipped_sweeps() -> &'static [(PathBuf, String)] {
+    static S: std::sync::OnceLock<Vec<(PathBuf, String)>> = std::sync::OnceLock::new();
+    S.get_or_init(|| {
+        let mut v: Vec<(PathBuf, String)> = std::fs::read_dir(Path::new(ROOT).join("sweeps"))
+            .expect("sweeps/")
+            .map(|e| e.expect("an entry").path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .map(|p| {
+                let text = std::fs::read_to_string(&p).expect("a sweep");
+                (p, text)
+            })
+            .collect();
+        v.sort();
+        assert!(v.len() >= 2, "the shipped sweeps");
+        v
+    })
+}
+
+/// The run record `slung run scenarios/ch3-open-loop-swing.toml` writes (beside the
+/// first rows of its trace in `small-trace.csv`).
+const RUN_RECORD: &str = include_str!("data/small-run.json");
+
+/// The replay's checks and page on a run of `record` and `trace`; true when it builds.
+fn replays(record: &[u8], trace: &[u8]) -> bool {
+    let dir = Path::new("mutated-run");
+    let Ok(trace) = Trace::from_reader(trace, &dir.join("trace.csv")) else {
+        return false;
+    };
+    let record = String::from_utf8_lossy(record);
+    let Ok(run) = RunDir::from_parts(dir, trace, &dir.join("run.json"), &record, None) else {
+        return false;
+    };
+    build_from_runs(&[run.clone(), run], &ReplayOptions::default()).is_ok()
+}
 
 /// Pieces of scenario files, for text that gets past the TOML parser.
 const FRAGMENTS: &[&str] = &[
@@ -162,8 +203,61 @@ proptest! {
     }
 }
 
+proptest! {
+    #[test]
+    fn arbitrary_text_is_not_a_sweep(text in any::<String>()) {
+        prop_assert!(Sweep::parse(&text, &Path::new(ROOT).join("sweeps/mutated.toml")).is_err());
+    }
+
+    #[test]
+    fn mutated_shipped_sweeps_load_or_are_an_error(
+        file in any::<prop::sample::Index>(),
+        edits in prop::collection::vec(edit(), 1..6),
+    ) {
+        let (path, text) = &shipped_sweeps()[file.index(shipped_sweeps().len())];
+        let bytes = mutate(text.as_bytes(), &edits);
+        if let Ok(sweep) = Sweep::parse(&String::from_utf8_lossy(&bytes), path) {
+            // What a sweep does before it simulates: count, draw and apply its cases.
+            let n = slung_harness::sweep::case_count(&sweep);
+            if let Ok(base) = slung_harness::sweep::Base::load(&sweep) {
+                for i in 0..n.min(3) {
+                    if let Ok(c) = slung_harness::sweep::cases::case(&sweep, i) {
+                        let _ = slung_harness::sweep::case_run::apply(&sweep, &base, &c);
+                    }
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    // Each case builds a replay page of a Ch. 3 run (two overlaid).
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    #[test]
+    fn mutated_run_records_replay_or_are_an_error(edits in prop::collection::vec(edit(), 1..8)) {
+        let _ = replays(&mutate(RUN_RECORD.as_bytes(), &edits), TRACES[0].as_bytes());
+    }
+
+    #[test]
+    fn mutated_run_traces_replay_or_are_an_error(edits in prop::collection::vec(edit(), 1..8)) {
+        let _ = replays(RUN_RECORD.as_bytes(), &mutate(TRACES[0].as_bytes(), &edits));
+    }
+}
+
 #[test]
 fn the_unmutated_inputs_load() {
+    for (path, text) in shipped_sweeps() {
+        assert!(
+            Sweep::parse(text, path).is_ok(),
+            "{} does not load",
+            path.display()
+        );
+    }
+    assert!(
+        replays(RUN_RECORD.as_bytes(), TRACES[0].as_bytes()),
+        "the small run does not replay"
+    );
     for (path, text) in shipped() {
         assert!(loads(text, path), "{} does not load", path.display());
     }

@@ -3,7 +3,8 @@
 //! `trace.failed.csv` / `control.failed.csv` with `run.failed.json`, remove the hidden
 //! partial files, leave earlier outputs untouched and exit 130 / 143; a run whose
 //! output could not fit is refused before it starts; a disk that fills up mid-run
-//! gives an error naming the file, with the same guarantees.
+//! gives an error naming the file, with the same guarantees. An interrupted `slung
+//! sweep` keeps the rows of its finished cases and `--resume` completes the table.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -377,4 +378,84 @@ fn an_interrupted_crossval_exits_130() {
     assert_eq!(o.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted by SIGINT"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
+}
+
+/// The outcome table of a sweep in `dir` without its wall-time columns.
+fn outcomes_without_wall(dir: &Path) -> String {
+    use slung_harness::sweep::table;
+    let (header, rows) = table::read_csv(&dir.join(table::CSV_NAME)).unwrap();
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !table::is_wall_column(&header[i]))
+        .collect();
+    std::iter::once(&header)
+        .chain(&rows)
+        .map(|r| {
+            keep.iter()
+                .map(|&i| r[i].as_str())
+                .collect::<Vec<_>>()
+                .join(",")
+                + "\n"
+        })
+        .collect()
+}
+
+#[test]
+fn an_interrupted_sweep_keeps_its_rows_and_resumes_to_the_same_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = Path::new(MODELS).join("../scenarios/ch3-five-link.toml");
+    // 300 one-second cases of the Ch. 3 five-link closed loop, one thread: a few
+    // seconds, and the signal comes after the first rows.
+    let sweep = write(
+        dir.path(),
+        "sweep.toml",
+        &format!(
+            "scenario = \"{}\"\nduration = 1.0\nseed = 3\nsamples = 300\n\n\
+             [judge]\nsettle = 0.5\nposition = 0.5\n\n\
+             [[dimension]]\nkey = \"model.payload_mass\"\nuniform = [0.8, 1.2]\n",
+            scenario.display()
+        ),
+    );
+    let sweep = sweep.to_str().unwrap();
+    let out = dir.path().join("interrupted");
+    let o = out.to_str().unwrap();
+    let mut child = spawn(&["sweep", sweep, "--out", o, "--jobs", "1", "--quiet"]);
+    let rows = out.join("rows.partial.csv");
+    // The header and a few rows are there.
+    wait_for(&rows, 2_000, &mut child);
+    // SAFETY: kill(2) on our own child's pid.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let start = Instant::now();
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert!(start.elapsed() < Duration::from_secs(10), "slow to stop");
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(err.contains("SIGINT") && !err.contains("panicked"), "{err}");
+    // The finished cases are kept, whole; no table was written from part of the cases.
+    let kept = std::fs::read_to_string(&rows).unwrap();
+    let kept_rows = kept.lines().count() - 1;
+    assert!((1..300).contains(&kept_rows), "{kept_rows} rows kept");
+    assert!(kept.ends_with('\n'));
+    assert!(!out.join("outcomes.csv").exists() && !out.join("outcomes.parquet").exists());
+
+    // --resume runs only the missing cases and writes the whole table, which is the
+    // uninterrupted sweep's in every column but the wall times.
+    let resumed = slung(&[
+        "sweep", sweep, "--out", o, "--jobs", "1", "--quiet", "--resume",
+    ]);
+    // The summary line is on stderr.
+    let said = String::from_utf8_lossy(&resumed.stderr);
+    assert!(resumed.status.success(), "{said}");
+    assert!(
+        said.contains(&format!("300 cases ({} run now)", 300 - kept_rows)),
+        "{said}"
+    );
+    assert!(
+        !rows.exists(),
+        "the rows file is removed once the tables are written"
+    );
+    let whole = dir.path().join("whole");
+    let w = whole.to_str().unwrap();
+    let reference = slung(&["sweep", sweep, "--out", w, "--jobs", "1", "--quiet"]);
+    assert!(reference.status.success());
+    assert_eq!(outcomes_without_wall(&out), outcomes_without_wall(&whole));
 }

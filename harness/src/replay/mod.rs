@@ -76,29 +76,41 @@ pub struct ReplaySummary {
 /// it holds, checked: every directory has a complete, finite trace and a run record,
 /// all of one model on one time grid (or interpolated onto the first's).
 pub fn build(dirs: &[PathBuf], o: &ReplayOptions) -> Result<(String, ReplaySummary), HarnessError> {
-    if dirs.is_empty() {
-        return Err(HarnessError::Other(
-            "give at least one run directory (`slung run … --out DIR`)".into(),
-        ));
-    }
+    // The options first: a wrong --fps is refused before any file is read.
     o.check()?;
     let runs = dirs
         .iter()
         .map(|d| RunDir::read(d))
         .collect::<Result<Vec<_>, _>>()?;
-    let scene = Scene::from_run_json(&runs[0].record_path, &runs[0].record)?;
+    build_from_runs(&runs, o)
+}
+
+/// The page of a replay of `runs` (read and checked, the first the reference) and what
+/// it holds: the part of [`build`] after the files are read. Any runs give a page or an
+/// error, never a panic (fuzzed: docs/reliability.md).
+pub fn build_from_runs(
+    runs: &[RunDir],
+    o: &ReplayOptions,
+) -> Result<(String, ReplaySummary), HarnessError> {
+    o.check()?;
+    let Some(first) = runs.first() else {
+        return Err(HarnessError::Other(
+            "give at least one run directory (`slung run … --out DIR`)".into(),
+        ));
+    };
+    let scene = Scene::from_run_json(&first.record_path, &first.record)?;
     for r in &runs[1..] {
-        runs::check_same_model(&runs[0], r)?;
+        runs::check_same_model(first, r)?;
     }
-    let frames = frames::frames(&scene, &runs, o.fps, o.interpolate)?;
-    let data = page::data(&scene, &runs, &frames, o.fps);
+    let frames = frames::frames(&scene, runs, o.fps, o.interpolate)?;
+    let data = page::data(&scene, runs, &frames, o.fps);
     let html = page::page(&data);
     let summary = ReplaySummary {
         path: PathBuf::new(),
         bytes: html.len(),
         frames: frames.times.len(),
         stride: frames.stride,
-        labels: page::labels(&runs),
+        labels: page::labels(runs),
         differences: frames.runs[1..]
             .iter()
             .map(|f| f.diff_max.clone())

@@ -57,10 +57,37 @@ impl RunDir {
             ));
         }
         let trace = Trace::read(&trace_path)?;
+        let record_path = dir.join("run.json");
+        let record_text =
+            std::fs::read_to_string(&record_path).map_err(|source| HarnessError::Io {
+                path: record_path.clone(),
+                what: "cannot read the run record the replay takes the model from",
+                source,
+            })?;
+        let control_path = dir.join("control.csv");
+        let control = if control_path.is_file() {
+            Some(Trace::read(&control_path)?)
+        } else {
+            None
+        };
+        Self::from_parts(dir, trace, &record_path, &record_text, control)
+    }
+
+    /// The checks of [`RunDir::read`] on what it read: every trace cell finite, the
+    /// record JSON, the control trace row for row with the trace. Any input gives a run
+    /// or an error, never a panic (fuzzed: docs/reliability.md).
+    pub fn from_parts(
+        dir: &Path,
+        trace: Trace,
+        record_path: &Path,
+        record_text: &str,
+        control: Option<Trace>,
+    ) -> Result<Self, HarnessError> {
+        let trace_path = &trace.path;
         for (k, row) in trace.rows.iter().enumerate() {
             if let Some(j) = row.iter().position(|v| !v.is_finite()) {
                 return Err(other(
-                    &trace_path,
+                    trace_path,
                     format_args!(
                         "line {}, column `{}`: {} — a replay needs a finite value in every cell of the trace",
                         k + 2,
@@ -70,17 +97,9 @@ impl RunDir {
                 ));
             }
         }
-        let record_path = dir.join("run.json");
-        let text = std::fs::read_to_string(&record_path).map_err(|source| HarnessError::Io {
-            path: record_path.clone(),
-            what: "cannot read the run record the replay takes the model from",
-            source,
-        })?;
-        let record: Value = serde_json::from_str(&text)
-            .map_err(|e| other(&record_path, format_args!("not JSON: {e}")))?;
-        let control_path = dir.join("control.csv");
-        let control = if control_path.is_file() {
-            let c = Trace::read(&control_path)?;
+        let record: Value = serde_json::from_str(record_text)
+            .map_err(|e| other(record_path, format_args!("not JSON: {e}")))?;
+        if let Some(c) = &control {
             let same = c.rows.len() == trace.rows.len()
                 && c.rows
                     .iter()
@@ -88,7 +107,7 @@ impl RunDir {
                     .all(|(a, b)| (a[0] - b[0]).abs() <= TIME_MATCH * (1.0 + b[0].abs()));
             if !same {
                 return Err(other(
-                    &control_path,
+                    &c.path,
                     format_args!(
                         "{} rows that are not those of {} ({} rows): the two files are not of one run",
                         c.rows.len(),
@@ -97,16 +116,13 @@ impl RunDir {
                     ),
                 ));
             }
-            Some(c)
-        } else {
-            None
-        };
+        }
         Ok(Self {
             dir: dir.to_path_buf(),
             trace,
             control,
             record,
-            record_path,
+            record_path: record_path.to_path_buf(),
         })
     }
 

@@ -25,6 +25,40 @@ const URDF_JOINT_TYPES: [&str; 7] = [
     "spherical",
 ];
 
+/// The elements URDF (urdfdom's schema) allows under `<robot>`, with `<mujoco>`, the
+/// one un-namespaced extension a common engine reads. Others are refused: a misspelt
+/// element would otherwise be dropped without a word (`<jiont>` leaves a link loose).
+const ROBOT_CHILDREN: [&str; 6] = [
+    "link",
+    "joint",
+    "material",
+    "transmission",
+    "gazebo",
+    "mujoco",
+];
+/// URDF's children of `<link>`.
+const LINK_CHILDREN: [&str; 3] = ["inertial", "visual", "collision"];
+/// URDF's children of `<inertial>`: a misspelt `<orgin>` would put the centre of mass
+/// at the link origin.
+const INERTIAL_CHILDREN: [&str; 3] = ["origin", "mass", "inertia"];
+/// URDF's children of `<joint>`: a misspelt `<orgin>` would put the joint at the
+/// parent's origin.
+const JOINT_CHILDREN: [&str; 9] = [
+    "origin",
+    "parent",
+    "child",
+    "axis",
+    "calibration",
+    "dynamics",
+    "limit",
+    "mimic",
+    "safety_controller",
+];
+/// URDF's attributes of `<origin>` (`quat_xyzw`, a newer urdfdom's, gets its own message).
+const ORIGIN_ATTRIBUTES: [&str; 3] = ["xyz", "rpy", "quat_xyzw"];
+/// URDF's attributes of `<inertia>`.
+const INERTIA_ATTRIBUTES: [&str; 6] = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
+
 /// The one joint type slung reads: every cable joint is a ball joint.
 pub(crate) const SUPPORTED_JOINT_TYPE: &str = "spherical";
 
@@ -133,7 +167,11 @@ pub(crate) fn index(doc: &Document<'_>, file: &str) -> Result<Index, ModelError>
         if node.tag_name().namespace().is_some() {
             continue; // extension elements: see extension.rs
         }
-        match node.tag_name().name() {
+        let tag = node.tag_name().name();
+        if !ROBOT_CHILDREN.contains(&tag) {
+            return Err(unknown_element(&ix, node, "<robot>", &ROBOT_CHILDREN));
+        }
+        match tag {
             "link" => {
                 let (name, lines) = check_link(&ix, node)?;
                 if let Some(first) = ix.links.get(&name) {
@@ -186,6 +224,68 @@ fn name_of(ix: &Index, node: Node<'_, '_>, what: &str) -> Result<String, ModelEr
     }
 }
 
+/// An element that URDF does not have where it stands, with the ones it has there.
+fn unknown_element(ix: &Index, node: Node<'_, '_>, parent: &str, known: &[&str]) -> ModelError {
+    ix.err(
+        Some(ix.line(node)),
+        parent,
+        format!(
+            "unknown element <{}>: URDF has {} here (a misspelling would be ignored, so it \
+             is refused; put extension elements in a namespace, as <slung:…> are)",
+            node.tag_name().name(),
+            known
+                .iter()
+                .map(|k| format!("<{k}>"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    )
+}
+
+/// Every un-namespaced child element of `node` is one of `known`.
+fn known_children(
+    ix: &Index,
+    node: Node<'_, '_>,
+    element: &str,
+    known: &[&str],
+) -> Result<(), ModelError> {
+    match node.children().find(|c| {
+        c.is_element()
+            && c.tag_name().namespace().is_none()
+            && !known.contains(&c.tag_name().name())
+    }) {
+        Some(c) => Err(unknown_element(ix, c, element, known)),
+        None => Ok(()),
+    }
+}
+
+/// Every un-namespaced attribute of `node` is one of `known`.
+fn known_attributes(
+    ix: &Index,
+    node: Node<'_, '_>,
+    element: &str,
+    known: &[&str],
+) -> Result<(), ModelError> {
+    match node
+        .attributes()
+        .find(|a| a.namespace().is_none() && !known.contains(&a.name()))
+    {
+        Some(a) => Err(ix.err(
+            Some(ix.line(node)),
+            element,
+            format!(
+                "<{}> has an unknown attribute {}=\"{}\": URDF has {} (a misspelling would be \
+                 ignored, so it is refused)",
+                node.tag_name().name(),
+                a.name(),
+                a.value(),
+                known.join(", ")
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// The only child element `tag` of `node` (none is fine, two is an error).
 fn only_child<'a, 'i>(
     ix: &Index,
@@ -211,6 +311,7 @@ fn check_link(ix: &Index, node: Node<'_, '_>) -> Result<(String, LinkLines), Mod
     let name = name_of(ix, node, "link")?;
     let el = link_el(&name);
     let link_line = ix.line(node);
+    known_children(ix, node, &el, &LINK_CHILDREN)?;
     let inertial = only_child(ix, node, "inertial", &el)?.ok_or_else(|| {
         ix.err(
             Some(link_line),
@@ -219,6 +320,7 @@ fn check_link(ix: &Index, node: Node<'_, '_>) -> Result<(String, LinkLines), Mod
              <inertial><mass value=\"…\"/><inertia …/></inertial>; a massless link cannot be simulated)",
         )
     })?;
+    known_children(ix, inertial, &el, &INERTIAL_CHILDREN)?;
     let mass = only_child(ix, inertial, "mass", &el)?.ok_or_else(|| {
         ix.err(
             Some(ix.line(inertial)),
@@ -226,6 +328,7 @@ fn check_link(ix: &Index, node: Node<'_, '_>) -> Result<(String, LinkLines), Mod
             "mass is missing: <inertial> has no <mass value=\"…\"/>",
         )
     })?;
+    known_attributes(ix, mass, &el, &["value"])?;
     let m = number(ix, mass, "value", &el, "mass")?;
     if m <= 0.0 {
         return Err(ix.err(
@@ -241,7 +344,8 @@ fn check_link(ix: &Index, node: Node<'_, '_>) -> Result<(String, LinkLines), Mod
             "<inertial> has no <inertia ixx=… ixy=… ixz=… iyy=… iyz=… izz=…/> (write zeros for a point mass)",
         )
     })?;
-    for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
+    known_attributes(ix, inertia, &el, &INERTIA_ATTRIBUTES)?;
+    for a in INERTIA_ATTRIBUTES {
         number(ix, inertia, a, &el, a)?;
     }
     let origin = only_child(ix, inertial, "origin", &el)?;
@@ -266,6 +370,7 @@ fn check_joint(ix: &Index, node: Node<'_, '_>) -> Result<(String, JointLines), M
     let name = name_of(ix, node, "joint")?;
     let el = joint_el(&name);
     let line = ix.line(node);
+    known_children(ix, node, &el, &JOINT_CHILDREN)?;
     let ty = node.attribute("type").ok_or_else(|| {
         ix.err(
             Some(line),
@@ -318,6 +423,7 @@ fn check_joint(ix: &Index, node: Node<'_, '_>) -> Result<(String, JointLines), M
 
 /// `xyz` and `rpy` of an `<origin>`, when present, are three finite numbers each.
 fn check_pose(ix: &Index, origin: Node<'_, '_>, el: &str, what: &str) -> Result<(), ModelError> {
+    known_attributes(ix, origin, el, &ORIGIN_ATTRIBUTES)?;
     if origin.attribute("quat_xyzw").is_some() {
         return Err(ix.err(
             Some(ix.line(origin)),
