@@ -3,7 +3,10 @@
 # files: fuzz/corpus/urdf from models/*.urdf and the test fixtures, fuzz/corpus/scenario
 # from scenarios/*.toml but the two 4 × 5-link box scenarios, fuzz/corpus/trace from the first rows of traces that
 # `slung run` writes for three shipped scenarios (a vehicle, a closed loop with its
-# control.csv, an assembly). The corpora are not kept in git (fuzz/.gitignore).
+# control.csv, an assembly), fuzz/corpus/sweep from sweeps/*.toml and one sweep per
+# dimension key, fuzz/corpus/replay from the same three runs (run.json, NUL, the
+# trace's first rows, and for the closed loop NUL and its control.csv's first rows).
+# The corpora are not kept in git (fuzz/.gitignore).
 #
 #   fuzz/seed.sh            # builds slung (dev profile) if SLUNG is not set
 #   SLUNG=target/release/slung fuzz/seed.sh
@@ -11,7 +14,7 @@ set -eu
 cd "$(dirname "$0")/.."
 root=$(pwd)
 corpus="$root/fuzz/corpus"
-mkdir -p "$corpus/urdf" "$corpus/scenario" "$corpus/trace"
+mkdir -p "$corpus/urdf" "$corpus/scenario" "$corpus/trace" "$corpus/sweep" "$corpus/replay"
 
 cp models/*.urdf models/tests/data/*.urdf "$corpus/urdf/"
 # Not ch4-box*.toml: loading them designs the LQR gains of the 4 × 5-link box, about
@@ -33,7 +36,36 @@ for s in ch3-open-loop-swing ch2-flip ch4-rod; do
     if [ -f "$tmp/$s/control.csv" ]; then
         head -n 6 "$tmp/$s/control.csv" > "$corpus/trace/$s.control.csv"
     fi
+    {
+        cat "$tmp/$s/run.json"
+        printf '\0'
+        head -n 6 "$tmp/$s/trace.csv"
+        if [ -f "$tmp/$s/control.csv" ]; then
+            printf '\0'
+            head -n 6 "$tmp/$s/control.csv"
+        fi
+    } > "$corpus/replay/$s"
 done
-for t in urdf scenario trace; do
+
+# Sweeps: the shipped ones, and one random sweep of the Ch. 3 five-link controller per
+# dimension key (fuzz/fuzz_targets/sweep.rs finds ../scenarios/ beside its sweeps/).
+cp sweeps/*.toml "$corpus/sweep/"
+for key in initial.rotation_angle initial.random_rotation initial.link_deflection \
+    initial.Omega initial.v initial.x_offset model.quadrotor_mass \
+    model.quadrotor_inertia model.payload_mass model.link_mass model.link_length \
+    disturbance.delta_x disturbance.delta_R; do
+    case "$key" in
+    initial.random_rotation) values='psi = [0.1, 0.5]' ;;
+    initial.* | disturbance.*) values='axis = [0.0, 1.0, 0.0]
+uniform = [0.1, 0.3]' ;;
+    *) values='lognormal = [0.0, 0.1]' ;;
+    esac
+    printf '%s\n' \
+        'scenario = "../scenarios/ch3-five-link.toml"' \
+        'plants = ["analytic", "rapier"]' 'duration = 2.0' 'seed = 7' 'samples = 3' '' \
+        '[judge]' 'settle = 1.0' 'position = 0.05' 'payload_position = 0.1' 'psi = 0.05' '' \
+        '[[dimension]]' "key = \"$key\"" "$values" > "$corpus/sweep/$key.toml"
+done
+for t in urdf scenario trace sweep replay; do
     echo "$t: $(ls "$corpus/$t" | wc -l) files, $(cat "$corpus/$t"/* | wc -c) bytes"
 done

@@ -20,20 +20,26 @@ use slung_harness::trace_read::Trace;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
+/// The `.toml` files of `dir` under the repository root: (path, text), sorted.
+fn toml_files(dir: &str) -> Vec<(PathBuf, String)> {
+    let mut v: Vec<(PathBuf, String)> = std::fs::read_dir(Path::new(ROOT).join(dir))
+        .expect("a folder of the repository")
+        .map(|e| e.expect("an entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).expect("a shipped file");
+            (p, text)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
 /// Every shipped scenario: (its path, its text).
 fn shipped() -> &'static [(PathBuf, String)] {
     static S: std::sync::OnceLock<Vec<(PathBuf, String)>> = std::sync::OnceLock::new();
     S.get_or_init(|| {
-        let mut v: Vec<(PathBuf, String)> = std::fs::read_dir(Path::new(ROOT).join("scenarios"))
-            .expect("scenarios/")
-            .map(|e| e.expect("an entry").path())
-            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-            .map(|p| {
-                let text = std::fs::read_to_string(&p).expect("a scenario");
-                (p, text)
-            })
-            .collect();
-        v.sort();
+        let v = toml_files("scenarios");
         assert_eq!(v.len(), 18, "the shipped scenarios");
         v
     })
@@ -50,16 +56,7 @@ const TRACES: [&str; 2] = [
 fn shipped_sweeps() -> &'static [(PathBuf, String)] {
     static S: std::sync::OnceLock<Vec<(PathBuf, String)>> = std::sync::OnceLock::new();
     S.get_or_init(|| {
-        let mut v: Vec<(PathBuf, String)> = std::fs::read_dir(Path::new(ROOT).join("sweeps"))
-            .expect("sweeps/")
-            .map(|e| e.expect("an entry").path())
-            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-            .map(|p| {
-                let text = std::fs::read_to_string(&p).expect("a sweep");
-                (p, text)
-            })
-            .collect();
-        v.sort();
+        let v = toml_files("sweeps");
         assert!(v.len() >= 2, "the shipped sweeps");
         v
     })
