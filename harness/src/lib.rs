@@ -15,6 +15,7 @@ pub mod replay;
 pub mod run;
 pub mod run_record;
 pub mod scenario;
+pub mod standalone_plant;
 pub mod summary;
 pub mod sweep;
 pub mod trace;

@@ -4,6 +4,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use slung_controllers::Controller;
 use slung_plant::Plant;
 
 use crate::control::control_trace::ControlTraceWriter;
@@ -87,8 +88,21 @@ pub fn write_run(
     plant: &mut dyn Plant,
     o: &RunOutput<'_>,
 ) -> Result<RunWritten, HarnessError> {
-    create_out(o.out)?;
     let mut controller = scenario.controller();
+    write_run_with(scenario, plant, controller.as_mut(), o)
+}
+
+/// [`write_run`] with a controller other than the scenario's own: one written outside
+/// this workspace (the Python package, `python/`, steps a Python controller through it),
+/// so that its run writes the same files the same way. `o.extra` should then say which
+/// controller flew, as the run record otherwise describes the scenario's.
+pub fn write_run_with(
+    scenario: &dyn Scenario,
+    plant: &mut dyn Plant,
+    controller: &mut dyn Controller,
+    o: &RunOutput<'_>,
+) -> Result<RunWritten, HarnessError> {
+    create_out(o.out)?;
     let trace_path = o.out.join("trace.csv");
     let control_path = o.out.join("control.csv");
     let columns = controller.diagnostic_columns();
@@ -125,7 +139,7 @@ pub fn write_run(
         Some(ControlTraceWriter::create(&control_path, &columns)?)
     };
     let started = std::time::Instant::now();
-    let outcome = simulate(&grid, plant, controller.as_mut(), o.progress, |s, u, c| {
+    let outcome = simulate(&grid, plant, controller, o.progress, |s, u, c| {
         trace.write(s, u)?;
         match (control.as_mut(), c) {
             (Some(w), Some(row)) => w.write(row),
