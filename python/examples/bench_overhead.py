@@ -51,7 +51,14 @@ def main() -> None:
         wall[name] = best(f)
         print(f"{name:26s} {wall[name]:7.3f} s  {sim / wall[name]:7.1f}x real time  "
               f"{wall[name] / steps * 1e6:6.1f} us/step")
-    over = (wall["Python, constant inputs"] - wall["own controller (Rust)"]) / steps
+    # The crossing itself: the same five-link vehicle open loop (a Rust schedule, no
+    # controller work) against a Python controller returning the same kind of array.
+    swing = slung.load_scenario(ROOT / "scenarios" / "ch3-open-loop-swing.toml")
+    rust_open = best(lambda: slung.run(swing))
+    py_open = best(lambda: slung.run(swing, controller=lambda t, s: hover))
+    over = (py_open - rust_open) / swing.steps
+    print(f"open-loop swing ({swing.steps} steps): Rust schedule {rust_open / swing.steps * 1e6:.1f} "
+          f"us/step, Python controller {py_open / swing.steps * 1e6:.1f} us/step")
     print(f"overhead of a Python controller call per control step: {over * 1e6:.1f} us")
 
     plant = slung.AnalyticPlant(sc.model, sc.initial_state())

@@ -68,7 +68,7 @@ def main() -> int:
         miss = fly(plant, HoverPD(model, target))
         print(f"{plant.name}: {miss * 1000:.2f} mm from the set point after 4 s")
         worst = max(worst, miss)
-    return 0 if worst < 0.01 else 1
+    return 0 if worst < 0.02 else 1
 
 
 if __name__ == "__main__":

@@ -39,6 +39,9 @@ fn table<'py>(py: Python<'py>, rows: &[Vec<f64>], width: usize) -> PyResult<Boun
     Ok(a.into_pyarray(py).into_any())
 }
 
+/// Why a run failed: the harness's error, where, and a Python controller's exception.
+type Failed = (HarnessError, Phase, Option<PyErr>);
+
 /// What a run gives back before it is turned into Python objects.
 struct Ran {
     columns: Vec<String>,
@@ -70,70 +73,72 @@ pub fn run<'py>(
     let sc = scenario.inner.clone();
     let out_dir = out.clone();
     let max_output: OutputLimit = DEFAULT_MAX_OUTPUT
-        .parse()
-        .map_err(|e| PyValueError::new_err(format!("{e}")))?;
+        .parse::<OutputLimit>()
+        .map_err(PyValueError::new_err)?;
     // The whole run without the GIL; a Python controller takes it for its own calls.
-    let ran = py.detach(
-        move || -> Result<Ran, (HarnessError, Phase, Option<PyErr>)> {
-            let setup = |e| (e, Phase::Setup, None);
-            let mut plant = sc.build_plant(kind).map_err(setup)?;
-            let system = Arc::new(sc.system().clone());
-            let mut python = step.map(|s| PythonController::new(s, name.clone(), system.clone()));
-            let mut own = None;
-            let ctrl: &mut dyn Controller = match python.as_mut() {
-                Some(c) => c,
-                None => own.insert(sc.controller()).as_mut(),
-            };
-            let controller_name = ctrl.name().to_owned();
-            let columns = trace::columns(&system);
-            let result = match &out {
-                Some(dir) => {
-                    let extra = (!name.is_empty()).then(
-                        || serde_json::json!({ "controller": { "kind": "python", "name": name } }),
-                    );
-                    write_run_with(
-                        sc.as_ref(),
-                        plant.as_mut(),
-                        ctrl,
-                        &RunOutput {
-                            source: sc.path(),
-                            plant_name: kind.name(),
-                            out: dir,
-                            progress: false,
-                            max_output,
-                            extra,
-                        },
-                    )
-                    .and_then(|w| {
-                        let t = Trace::read(&w.trace)?;
-                        Ok((t.rows, w.steps, w.wall_seconds))
-                    })
-                }
-                None => {
-                    let mut rows = Vec::new();
-                    let mut row = Vec::with_capacity(columns.len());
-                    simulate(&sc.grid(), plant.as_mut(), ctrl, false, |s, u, _| {
-                        row.clear();
-                        trace::row(&system, s, u, &mut row);
-                        rows.push(row.clone());
-                        Ok(())
-                    })
-                    .map(|o| (rows, o.steps, o.wall_seconds))
-                }
-            };
-            match result {
-                Ok((rows, steps, wall_seconds)) => Ok(Ran {
-                    columns,
-                    rows,
-                    steps,
-                    wall_seconds,
-                    controller: controller_name,
-                }),
-                Err(e) => Err((e, Phase::Simulation, python.and_then(|c| c.error))),
+    let ran = py.detach(move || -> Result<Ran, Box<Failed>> {
+        let setup = |e| Box::new((e, Phase::Setup, None));
+        let mut plant = sc.build_plant(kind).map_err(setup)?;
+        let system = Arc::new(sc.system().clone());
+        let mut python = step.map(|s| PythonController::new(s, name.clone(), system.clone()));
+        let mut own = None;
+        let ctrl: &mut dyn Controller = match python.as_mut() {
+            Some(c) => c,
+            None => own.insert(sc.controller()).as_mut(),
+        };
+        let controller_name = ctrl.name().to_owned();
+        let columns = trace::columns(&system);
+        let result = match &out {
+            Some(dir) => {
+                let extra = (!name.is_empty()).then(
+                    || serde_json::json!({ "controller": { "kind": "python", "name": name } }),
+                );
+                write_run_with(
+                    sc.as_ref(),
+                    plant.as_mut(),
+                    ctrl,
+                    &RunOutput {
+                        source: sc.path(),
+                        plant_name: kind.name(),
+                        out: dir,
+                        progress: false,
+                        max_output,
+                        extra,
+                    },
+                )
+                .and_then(|w| {
+                    let t = Trace::read(&w.trace)?;
+                    Ok((t.rows, w.steps, w.wall_seconds))
+                })
             }
-        },
-    );
-    let ran = match ran {
+            None => {
+                let mut rows = Vec::new();
+                let mut row = Vec::with_capacity(columns.len());
+                simulate(&sc.grid(), plant.as_mut(), ctrl, false, |s, u, _| {
+                    row.clear();
+                    trace::row(&system, s, u, &mut row);
+                    rows.push(row.clone());
+                    Ok(())
+                })
+                .map(|o| (rows, o.steps, o.wall_seconds))
+            }
+        };
+        match result {
+            Ok((rows, steps, wall_seconds)) => Ok(Ran {
+                columns,
+                rows,
+                steps,
+                wall_seconds,
+                controller: controller_name,
+            }),
+            Err(e) => Err(Box::new((
+                e,
+                Phase::Simulation,
+                python.and_then(|c| c.error),
+            ))),
+        }
+    });
+    let ran = match ran.map_err(|b| *b) {
         Ok(r) => r,
         // The Python controller's own exception (or the ValueError of its return value)
         // is raised as it was; the harness's error stays in its notes.

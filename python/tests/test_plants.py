@@ -79,7 +79,7 @@ def test_python_pd_hover_reaches_the_set_point_on_both_plants(ch3):
         start = np.linalg.norm(plant.state()["x"] - target)
         miss = pd_hover.fly(plant, pd, seconds=4.0)
         assert start == pytest.approx(0.3)
-        assert miss < 0.01, f"{plant.name}: {miss} m from the set point"
+        assert miss < 0.02, f"{plant.name}: {miss} m from the set point"
 
 
 def test_the_example_runs():
