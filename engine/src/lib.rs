@@ -16,7 +16,8 @@
 //! - `settings`: every rapier default that had to change, and why;
 //! - `mass`: mass properties of the quadrotor, the payload and each link, and the
 //!   models the engine therefore simulates;
-//! - `link_frame`: a cable link's own frame, whichever end the tree grows from;
+//! - `link_frame`: a cable link's own frame, whichever end the tree grows from (public:
+//!   `slung export` writes the same frames for MuJoCo, Drake and PyBullet);
 //! - `tree`: the one multibody tree and the steps that build it (bodies, spherical
 //!   joints, a cable hung link by link, multibody indices);
 //! - `initial_state`: a thesis-frame state written into the tree's joint coordinates
@@ -38,7 +39,7 @@ pub mod assembly;
 mod boundary;
 mod forcing;
 mod initial_state;
-mod link_frame;
+pub mod link_frame;
 mod mass;
 mod options;
 mod plant;

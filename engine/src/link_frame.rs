@@ -13,11 +13,11 @@ use rapier3d_f64::math::Vector;
 use slung_models::CableLink;
 
 /// The link axis in the link's own frame: along q, from the vehicle toward the payload.
-pub(crate) const LINK_AXIS: Vector = Vector::NEG_Z;
+pub const LINK_AXIS: Vector = Vector::NEG_Z;
 
 /// Which end of a link is its frame origin (its joint to its parent in the tree).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum LinkOrigin {
+pub enum LinkOrigin {
     /// The vehicle end: the tree is rooted at the quadrotor (thesis Ch. 2–3).
     VehicleEnd,
     /// The payload end: the tree is rooted at the rigid payload (thesis Ch. 4).
@@ -26,7 +26,7 @@ pub(crate) enum LinkOrigin {
 
 impl LinkOrigin {
     /// Where `link`'s centre of mass sits in its frame.
-    pub(crate) fn center_of_mass(self, link: &CableLink) -> Vector {
+    pub fn center_of_mass(self, link: &CableLink) -> Vector {
         match self {
             LinkOrigin::VehicleEnd => LINK_AXIS * link.center_of_mass,
             // At the origin for a thesis link (point mass at the payload end).
@@ -36,7 +36,7 @@ impl LinkOrigin {
 
     /// Where the joint of the next body in the tree sits in `link`'s frame: its payload
     /// end in a vehicle's tree, its vehicle end in an assembly's.
-    pub(crate) fn far_end(self, link: &CableLink) -> Vector {
+    pub fn far_end(self, link: &CableLink) -> Vector {
         match self {
             LinkOrigin::VehicleEnd => LINK_AXIS * link.length,
             LinkOrigin::PayloadEnd => -LINK_AXIS * link.length,

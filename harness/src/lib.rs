@@ -6,6 +6,7 @@ pub mod cli;
 pub mod control;
 pub mod crossval;
 pub mod error;
+pub mod export;
 pub mod interrupt;
 pub mod output_budget;
 pub mod plants;

@@ -10,6 +10,7 @@ pub mod check_gains;
 pub mod check_model;
 pub mod crossval;
 pub mod diff;
+pub mod export;
 pub mod model;
 pub mod plot;
 pub mod replay;
@@ -51,6 +52,9 @@ pub enum Command {
     /// Run a scenario over grids and random draws of initial conditions, model errors and
     /// disturbances; write the outcome table (or `sweep merge` shard tables).
     Sweep(sweep::SweepArgs),
+    /// Write a vehicle or assembly for another engine: MJCF, or URDF for MuJoCo, Drake or
+    /// PyBullet.
+    Export(export::ExportArgs),
 }
 
 /// How a command that ran to its end came out.
@@ -85,5 +89,6 @@ pub fn execute(cli: Cli) -> Result<Verdict, crate::HarnessError> {
         Command::Bench(a) => bench::execute(a).map(|()| Verdict::Pass),
         Command::Replay(a) => replay::execute(a).map(|()| Verdict::Pass),
         Command::Sweep(a) => sweep::execute(a).map(|()| Verdict::Pass),
+        Command::Export(a) => export::execute(a).map(|()| Verdict::Pass),
     }
 }
