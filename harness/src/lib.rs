@@ -9,6 +9,7 @@ pub mod error;
 pub mod export;
 pub mod interrupt;
 pub mod output_budget;
+pub mod peer;
 pub mod plants;
 pub mod plot;
 pub mod recorded_run;

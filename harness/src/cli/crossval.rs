@@ -17,6 +17,7 @@ use crate::crossval::hover_swing::hover_and_swing;
 use crate::crossval::{
     study, write_report, AssemblySubject, Sample, Study, StudyOptions, VehicleSubject,
 };
+use crate::peer::{PeerOptions, ThreeWay};
 use crate::plants::{engine_equivalent_model, PlantKind};
 use crate::scenario::{scenario_kind, AssemblyScenario, ScenarioKind};
 use crate::scenario::{CrossvalOptions, VehicleScenario};
@@ -63,6 +64,22 @@ pub struct CrossvalArgs {
     /// (OUT[/scenario]/replay.html; docs/replay.md).
     #[arg(long)]
     pub replay: bool,
+    /// Also run a third plant nobody here wrote on the same scenario and add the
+    /// three-way table (analytic, rapier, MuJoCo) to the report; needs MuJoCo in
+    /// $SLUNG_PYTHON (else python3): scripts/test installs it (docs/export.md).
+    #[arg(long, value_enum)]
+    pub peer: Option<PeerEngine>,
+    /// MuJoCo RK4 steps per control step of the coarser peer run (the finer has twice
+    /// as many).
+    #[arg(long, default_value_t = PeerOptions::default().substeps)]
+    pub peer_substeps: usize,
+}
+
+/// The engines `--peer` can run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PeerEngine {
+    /// MuJoCo (PyPI wheel), through python/mujoco_peer.py.
+    Mujoco,
 }
 
 /// The reference of a cross-validation: the analytic plant on the model the engine
@@ -249,6 +266,41 @@ pub fn replay_file(
     )
 }
 
+/// The MuJoCo peer of a study of `path` (with the same options as [`crossval_file`]):
+/// the reference, the finest rung and MuJoCo over the span the study compares
+/// (`crate::peer`), into `out`/peer, and its table appended to `out`/crossval.md.
+pub fn peer_file(
+    path: &Path,
+    ladder: &[usize],
+    long: bool,
+    horizon: Option<f64>,
+    out: &Path,
+    peer: &PeerOptions,
+) -> Result<ThreeWay, HarnessError> {
+    let full = crate::load_scenario(path)?;
+    let opts = options_for(full.crossval(), ladder, long, horizon)?;
+    let grid = full.grid();
+    let output_step = grid.control_step * grid.output_every as f64;
+    let scenario = cut_at(full.duration(), output_step, opts.horizon)
+        .and_then(|d| full.with_duration(d))
+        .unwrap_or(full);
+    let finest = opts.ladder.last().copied().unwrap_or(1);
+    let result = crate::peer::three_way(scenario.as_ref(), finest, peer, &out.join("peer"))
+        .map_err(|e| match e {
+            e @ HarnessError::Interrupted { .. } => e,
+            e => HarnessError::Other(format!("{}: --peer mujoco: {e}", path.display())),
+        })?;
+    let report = out.join("crossval.md");
+    let mut md = std::fs::read_to_string(&report).map_err(|source| HarnessError::Io {
+        path: report.clone(),
+        what: "cannot read the report",
+        source,
+    })?;
+    md.push_str(&result.markdown());
+    crate::export::write_new(&report, &md, true)?;
+    Ok(result)
+}
+
 /// The lines `slung crossval` prints for one study.
 pub fn describe(study: &Study, report: &Path) -> String {
     let mut s = String::new();
@@ -373,11 +425,20 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
         let (study, report) = crossval_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)
             .map_err(crate::interrupt::or_interrupted)?;
         print!("{}", describe(&study, &report));
+        let mut pass = study.pass;
+        if a.peer.is_some() {
+            let peer = PeerOptions {
+                substeps: a.peer_substeps,
+            };
+            let tw = peer_file(&files[0], &a.ladder, a.long, a.horizon, &a.out, &peer)?;
+            print!("{}", tw.describe());
+            pass &= tw.pass;
+        }
         if a.replay {
             let r = replay_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)?;
             println!("{}", crate::cli::replay::describe(&r));
         }
-        return Ok(study.pass);
+        return Ok(pass);
     }
 
     // Several: one scenario per thread, each report in its own directory.
@@ -394,6 +455,19 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
                 let stem = f.file_stem().map(|s| s.to_string_lossy().to_string());
                 let dir = a.out.join(stem.unwrap_or_else(|| "scenario".into()));
                 let r = crossval_file(f, &a.ladder, a.long, a.horizon, &dir);
+                let r = match r {
+                    Ok((mut study, report)) if a.peer.is_some() => {
+                        let peer = PeerOptions {
+                            substeps: a.peer_substeps,
+                        };
+                        peer_file(f, &a.ladder, a.long, a.horizon, &dir, &peer).map(|tw| {
+                            print!("{}: {}", study.scenario, tw.describe());
+                            study.pass &= tw.pass;
+                            (study, report)
+                        })
+                    }
+                    r => r,
+                };
                 let r = match r {
                     Ok(done) if a.replay => {
                         replay_file(f, &a.ladder, a.long, a.horizon, &dir).map(|s| {

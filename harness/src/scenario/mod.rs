@@ -59,6 +59,9 @@ pub trait Scenario: Send + Sync {
     /// The same scenario run for `duration` s instead (same grid); `None` unless it is a
     /// whole number of control steps.
     fn with_duration(&self, duration: f64) -> Option<Box<dyn Scenario>>;
+    /// The same scenario with an output sample at every control step (so that a trace
+    /// holds every input it was run with: the MuJoCo peer replays them, `crate::peer`).
+    fn every_control_step(&self) -> Box<dyn Scenario>;
     /// A plant of `kind` simulating `system` (the scenario's own, or e.g. its
     /// [`engine_equivalent`](Scenario::engine_equivalent) as a reference) from the
     /// initial state under the scenario's disturbance and plant options, at `substeps`
@@ -139,6 +142,13 @@ macro_rules! common_methods {
                 s.steps = steps;
                 Some(s)
             }
+
+            /// The same scenario with an output sample at every control step.
+            pub fn every_control_step(&self) -> Self {
+                let mut s = self.clone();
+                s.output_every = 1;
+                s
+            }
         }
     };
 }
@@ -179,6 +189,9 @@ macro_rules! common_accessors {
         }
         fn with_duration(&self, duration: f64) -> Option<Box<dyn Scenario>> {
             Self::with_duration(self, duration).map(|s| Box::new(s) as Box<dyn Scenario>)
+        }
+        fn every_control_step(&self) -> Box<dyn Scenario> {
+            Box::new(Self::every_control_step(self))
         }
         fn grid(&self) -> RunGrid {
             RunGrid {
