@@ -403,6 +403,10 @@ type SuiteEntry = (PathBuf, Result<(Study, PathBuf), HarnessError>, f64);
 
 /// Runs it; `Ok(true)` when every scenario passes.
 pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
+    if a.peer.is_some() {
+        // Before any study runs: a missing engine is said at once, with how to install it.
+        crate::peer::mujoco_available(&crate::peer::python()).map_err(HarnessError::Other)?;
+    }
     let mut files = expand(&a.scenarios)?;
     let scenario_dir = a.scenario_dir.clone().unwrap_or_else(|| a.out.clone());
     for m in &a.model {

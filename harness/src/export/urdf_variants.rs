@@ -91,6 +91,10 @@ fn joint(tree: &ExportTree, b: &ExportBody, parent: usize, target: Target, out: 
         "    <origin xyz=\"{}\" rpy=\"0 0 0\"/>",
         nums(&b.joint)
     );
+    if target == Target::UrdfPybullet {
+        // Unused by a spherical joint; PyBullet's parser warns without one.
+        let _ = writeln!(out, "    <axis xyz=\"0 0 1\"/>");
+    }
     let _ = writeln!(out, "{close}");
 }
 

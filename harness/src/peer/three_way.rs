@@ -7,13 +7,14 @@
 //! angular velocity ω (rad/s); each the largest difference over every control step.
 //!
 //! **Tolerance on MuJoCo against the reference.** Both simulate the same system (the same
-//! link inertia, the same held inputs); what separates them is their integrators, both
-//! fourth order: RKMK4 on the manifold and MuJoCo's RK4 on its joint coordinates. The
-//! error of each is estimated from a run at half its step: for order 4,
-//! e(h/2) ≈ |p(h) − p(h/2)| / 15. The tolerance is the sum of the two step differences
-//! |p(h) − p(h/2)| (≈ 15 × the expected error of each finer run), never below the
-//! round-off floors of the cross-validation (1e-9 m, 1e-8 rad, 1e-8 m/s, 1e-7 rad/s).
-//! A modelling difference — a wrong mass, inertia, frame, joint or input — does not
+//! link inertia, the same held inputs); what separates them is their integrators: RKMK4
+//! on the manifold (order 4) and MuJoCo's RK4 on its joint coordinates (measured order 3
+//! on these quaternion joints, docs/engine-convergence.md). The error of each is bounded
+//! from a run at half its step: for order p, e(h/2) ≈ |p(h) − p(h/2)| / (2ᵖ − 1). The
+//! tolerance is the sum of the two step differences |p(h) − p(h/2)| (≈ 7 × the expected
+//! error of the finer MuJoCo run at order 3), never below the round-off floors of the
+//! cross-validation (1e-9 m, 1e-8 rad, 1e-8 m/s, 1e-7 rad/s). A modelling difference — a
+//! wrong mass, inertia, frame, joint or input — does not
 //! shrink with the steps and stands far above it.
 
 use std::fmt::Write as _;
