@@ -585,3 +585,31 @@ print("ok")
         );
     }
 }
+
+#[test]
+fn a_disturbed_scenario_is_refused_before_any_study_runs() {
+    if mujoco_or_skip("a_disturbed_scenario_is_refused_before_any_study_runs").is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cv");
+    let scenario = root().join("scenarios/ch3-five-link.toml");
+    let o = slung(&[
+        "crossval",
+        scenario.to_str().unwrap(),
+        "--peer",
+        "mujoco",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("ch3-five-link.toml") && err.contains("disturbance"),
+        "{err}"
+    );
+    assert!(
+        !out.join("crossval.md").exists(),
+        "the study ran before the refusal"
+    );
+}

@@ -287,8 +287,10 @@ pub fn peer_file(
     let finest = opts.ladder.last().copied().unwrap_or(1);
     let result = crate::peer::three_way(scenario.as_ref(), finest, peer, &out.join("peer"))
         .map_err(|e| match e {
-            e @ HarnessError::Interrupted { .. } => e,
-            e => HarnessError::Other(format!("{}: --peer mujoco: {e}", path.display())),
+            HarnessError::Other(m) => {
+                HarnessError::Other(format!("{}: --peer mujoco: {m}", path.display()))
+            }
+            e => e,
         })?;
     let report = out.join("crossval.md");
     let mut md = std::fs::read_to_string(&report).map_err(|source| HarnessError::Io {
@@ -424,6 +426,12 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
         return Err(HarnessError::Other(
             "give a scenario file or directory, or --model FILE".into(),
         ));
+    }
+    if a.peer.is_some() {
+        // Before any study: a scenario MuJoCo cannot replay is said at once.
+        for f in &files {
+            crate::peer::check_replayable(crate::load_scenario(f)?.as_ref())?;
+        }
     }
     if files.len() == 1 {
         let (study, report) = crossval_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)

@@ -90,8 +90,21 @@ pub fn mujoco_available(python: &Path) -> Result<String, String> {
     }
 }
 
-/// True when the scenario's disturbance is zero everywhere: a trace does not carry the
-/// disturbance, so MuJoCo could not replay it.
+/// Refuses a scenario the peer cannot replay: one with a disturbance (a trace does not
+/// carry it).
+pub fn check_replayable(s: &dyn Scenario) -> Result<(), HarnessError> {
+    if undisturbed(s) {
+        Ok(())
+    } else {
+        Err(HarnessError::scenario(
+            s.path(),
+            "--peer mujoco replays a trace, which does not carry the scenario's disturbance \
+             (Δ_x, Δ_R); cross-validate an undisturbed scenario with --peer",
+        ))
+    }
+}
+
+/// True when the scenario's disturbance is zero everywhere.
 fn undisturbed(s: &dyn Scenario) -> bool {
     fn zero(v: &serde_json::Value) -> bool {
         match v {
@@ -180,13 +193,7 @@ pub fn three_way(
             "--peer-substeps must be at least 1".into(),
         ));
     }
-    if !undisturbed(scenario) {
-        return Err(HarnessError::scenario(
-            scenario.path(),
-            "the MuJoCo peer replays a trace, which does not carry the scenario's \
-             disturbance (Δ_x, Δ_R); cross-validate an undisturbed scenario with --peer",
-        ));
-    }
+    check_replayable(scenario)?;
     let py = python();
     let versions = mujoco_available(&py).map_err(HarnessError::Other)?;
     std::fs::create_dir_all(dir).map_err(|source| HarnessError::Io {
