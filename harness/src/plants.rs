@@ -3,12 +3,12 @@
 //! the scenario's initial state and disturbance. The scenario forms reach these through
 //! [`crate::Scenario::build_plant_with`].
 
-use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions};
-use slung_analytic::{AnalyticOptions, AnalyticPlant};
+use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions, AssemblySolver};
+use slung_analytic::{AnalyticOptions, AnalyticPlant, Solver};
 use slung_engine::assembly::RapierAssemblyPlant;
 use slung_engine::{EngineOptions, RapierPlant};
 use slung_models::{PayloadAssembly, System, VehicleModel};
-use slung_plant::{Plant, PlantError};
+use slung_plant::{AssemblyDisturbance, AssemblyState, Disturbance, Plant, PlantError, State};
 
 use crate::scenario::{AssemblyScenario, RapierOptions, VehicleScenario};
 use crate::HarnessError;
@@ -32,17 +32,73 @@ impl PlantKind {
     }
 }
 
-/// The engine options of `rapier` at `substeps` per control step.
-fn engine_options(rapier: &RapierOptions, substeps: usize) -> EngineOptions {
-    EngineOptions {
-        substeps,
-        link_inertia: rapier.link_inertia,
-    }
-}
-
 /// The error of a plant that cannot be built, naming the scenario and the plant.
 fn named(kind: PlantKind, path: &std::path::Path) -> impl Fn(PlantError) -> HarnessError + '_ {
     move |e| HarnessError::scenario(path, format!("{} plant: {e}", kind.name()))
+}
+
+/// The one construction of a vehicle plant of `kind`: `model` from `start` under
+/// `disturbance`, at `substeps` RKMK4 steps (with `solver`) or engine steps (with
+/// `link_inertia` on point-mass links) per control step. Scenarios
+/// ([`vehicle_plant`]) and hosts that hold the loop themselves
+/// ([`crate::standalone_plant`]) both build through it.
+#[allow(clippy::too_many_arguments)]
+pub fn new_vehicle_plant(
+    kind: PlantKind,
+    model: &VehicleModel,
+    start: State,
+    disturbance: Disturbance,
+    substeps: usize,
+    solver: Solver,
+    link_inertia: f64,
+) -> Result<Box<dyn Plant>, PlantError> {
+    Ok(match kind {
+        PlantKind::Analytic => Box::new(AnalyticPlant::new(
+            model.clone(),
+            start,
+            disturbance,
+            AnalyticOptions { substeps, solver },
+        )?),
+        PlantKind::Rapier => Box::new(RapierPlant::new(
+            model.clone(),
+            start,
+            disturbance,
+            EngineOptions {
+                substeps,
+                link_inertia,
+            },
+        )?),
+    })
+}
+
+/// The one construction of an assembly plant of `kind`, as [`new_vehicle_plant`].
+#[allow(clippy::too_many_arguments)]
+pub fn new_assembly_plant(
+    kind: PlantKind,
+    model: &PayloadAssembly,
+    start: AssemblyState,
+    disturbance: AssemblyDisturbance,
+    substeps: usize,
+    solver: AssemblySolver,
+    link_inertia: f64,
+) -> Result<Box<dyn Plant>, PlantError> {
+    Ok(match kind {
+        PlantKind::Analytic => Box::new(AssemblyAnalyticPlant::new(
+            model.clone(),
+            start,
+            disturbance,
+            AssemblyOptions { substeps, solver },
+        )?),
+        PlantKind::Rapier => Box::new(RapierAssemblyPlant::new(
+            model.clone(),
+            start,
+            disturbance,
+            EngineOptions {
+                substeps,
+                link_inertia,
+            },
+        )?),
+    })
 }
 
 /// A plant of `kind` simulating `model` from the vehicle scenario `s`'s initial state
@@ -53,26 +109,16 @@ pub(crate) fn vehicle_plant(
     model: &VehicleModel,
     substeps: usize,
 ) -> Result<Box<dyn Plant>, HarnessError> {
-    let built: Result<Box<dyn Plant>, PlantError> = match kind {
-        PlantKind::Analytic => AnalyticPlant::new(
-            model.clone(),
-            s.initial.clone(),
-            s.disturbance(),
-            AnalyticOptions {
-                substeps,
-                solver: s.analytic.solver,
-            },
-        )
-        .map(|p| Box::new(p) as Box<dyn Plant>),
-        PlantKind::Rapier => RapierPlant::new(
-            model.clone(),
-            s.initial.clone(),
-            s.disturbance(),
-            engine_options(&s.rapier, substeps),
-        )
-        .map(|p| Box::new(p) as Box<dyn Plant>),
-    };
-    built.map_err(named(kind, &s.path))
+    new_vehicle_plant(
+        kind,
+        model,
+        s.initial.clone(),
+        s.disturbance(),
+        substeps,
+        s.analytic.solver,
+        s.rapier.link_inertia,
+    )
+    .map_err(named(kind, &s.path))
 }
 
 /// A plant of `kind` simulating `model` from the assembly scenario `s`'s initial state
@@ -83,26 +129,16 @@ pub(crate) fn assembly_plant(
     model: &PayloadAssembly,
     substeps: usize,
 ) -> Result<Box<dyn Plant>, HarnessError> {
-    let built: Result<Box<dyn Plant>, PlantError> = match kind {
-        PlantKind::Analytic => AssemblyAnalyticPlant::new(
-            model.clone(),
-            s.initial.clone(),
-            s.disturbance.clone(),
-            AssemblyOptions {
-                substeps,
-                solver: s.analytic.solver,
-            },
-        )
-        .map(|p| Box::new(p) as Box<dyn Plant>),
-        PlantKind::Rapier => RapierAssemblyPlant::new(
-            model.clone(),
-            s.initial.clone(),
-            s.disturbance.clone(),
-            engine_options(&s.rapier, substeps),
-        )
-        .map(|p| Box::new(p) as Box<dyn Plant>),
-    };
-    built.map_err(named(kind, &s.path))
+    new_assembly_plant(
+        kind,
+        model,
+        s.initial.clone(),
+        s.disturbance.clone(),
+        substeps,
+        s.analytic.solver,
+        s.rapier.link_inertia,
+    )
+    .map_err(named(kind, &s.path))
 }
 
 /// The system the engine plant actually simulates (its small inertia given to

@@ -6,14 +6,13 @@
 //! the caller's. One function for both kinds of system, so that a host need not match
 //! on the kind.
 
-use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions};
-use slung_analytic::{AnalyticOptions, AnalyticPlant, Solver};
-use slung_engine::assembly::RapierAssemblyPlant;
-use slung_engine::{EngineOptions, RapierPlant};
+use slung_analytic::assembly::AssemblyOptions;
+use slung_analytic::{AnalyticOptions, Solver};
+use slung_engine::EngineOptions;
 use slung_models::System;
 use slung_plant::{AssemblyDisturbance, Disturbance, Plant, PlantError, SystemState};
 
-use crate::plants::PlantKind;
+use crate::plants::{new_assembly_plant, new_vehicle_plant, PlantKind};
 
 /// The options of a standalone plant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,49 +50,30 @@ pub fn standalone_plant(
     start: SystemState,
     options: StandaloneOptions,
 ) -> Result<Box<dyn Plant>, PlantError> {
-    let engine = EngineOptions {
-        substeps: options.substeps,
-        link_inertia: options.link_inertia,
-    };
-    let other_kind = || {
-        PlantError::InitialState(format!(
+    let o = options;
+    match (system, start) {
+        (System::Vehicle(m), SystemState::Vehicle(s)) => new_vehicle_plant(
+            kind,
+            m,
+            s,
+            Disturbance::none(),
+            o.substeps,
+            o.solver,
+            o.link_inertia,
+        ),
+        (System::Assembly(m), SystemState::Assembly(s)) => new_assembly_plant(
+            kind,
+            m,
+            s,
+            AssemblyDisturbance::default(),
+            o.substeps,
+            AssemblyOptions::default().solver,
+            o.link_inertia,
+        ),
+        _ => Err(PlantError::InitialState(format!(
             "a state of the other kind for the {} system {}",
             system.kind(),
             system.name()
-        ))
-    };
-    Ok(match (system, start) {
-        (System::Vehicle(m), SystemState::Vehicle(s)) => match kind {
-            PlantKind::Analytic => Box::new(AnalyticPlant::new(
-                m.clone(),
-                s,
-                Disturbance::none(),
-                AnalyticOptions {
-                    substeps: options.substeps,
-                    solver: options.solver,
-                },
-            )?),
-            PlantKind::Rapier => {
-                Box::new(RapierPlant::new(m.clone(), s, Disturbance::none(), engine)?)
-            }
-        },
-        (System::Assembly(m), SystemState::Assembly(s)) => match kind {
-            PlantKind::Analytic => Box::new(AssemblyAnalyticPlant::new(
-                m.clone(),
-                s,
-                AssemblyDisturbance::default(),
-                AssemblyOptions {
-                    substeps: options.substeps,
-                    ..Default::default()
-                },
-            )?),
-            PlantKind::Rapier => Box::new(RapierAssemblyPlant::new(
-                m.clone(),
-                s,
-                AssemblyDisturbance::default(),
-                engine,
-            )?),
-        },
-        _ => return Err(other_kind()),
-    })
+        ))),
+    }
 }
