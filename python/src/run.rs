@@ -245,6 +245,11 @@ pub fn crossval<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let path = scenario.inner.path().to_path_buf();
     let ladder = ladder.unwrap_or_default();
+    // The options are the caller's arguments: a bad ladder or horizon is a ValueError,
+    // checked here as `crossval_file` will check them, before any study runs (what fails
+    // after this is the study's, a SimulationError).
+    slung_harness::cli::crossval::options_for(scenario.inner.crossval(), &ladder, long, horizon)
+        .map_err(|e| errors::harness(e, Phase::Setup, Some(&path)))?;
     let (study, report) = py
         .detach(|| slung_harness::cli::crossval::crossval_file(&path, &ladder, long, horizon, &out))
         .map_err(|e| errors::harness(e, Phase::Simulation, Some(&path)))?;
