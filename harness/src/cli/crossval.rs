@@ -203,6 +203,24 @@ pub fn crossval_file(
     Ok((study, report))
 }
 
+/// The scenario at `path` as a study of it sees it, with the study's options: cut at
+/// the study's horizon (on the output grid) when that is shorter than the scenario.
+fn studied_scenario(
+    path: &Path,
+    ladder: &[usize],
+    long: bool,
+    horizon: Option<f64>,
+) -> Result<(Box<dyn crate::Scenario>, StudyOptions), HarnessError> {
+    let full = crate::load_scenario(path)?;
+    let opts = options_for(full.crossval(), ladder, long, horizon)?;
+    let grid = full.grid();
+    let output_step = grid.control_step * grid.output_every as f64;
+    let scenario = cut_at(full.duration(), output_step, opts.horizon)
+        .and_then(|d| full.with_duration(d))
+        .unwrap_or(full);
+    Ok((scenario, opts))
+}
+
 /// The replay of a study of `path` (with the same options as [`crossval_file`]): the
 /// reference (the analytic plant on the model the engine simulates, at four times the
 /// scenario's substeps) and the engine at the finest rung of the ladder, over the span
@@ -215,13 +233,7 @@ pub fn replay_file(
     horizon: Option<f64>,
     out: &Path,
 ) -> Result<crate::replay::ReplaySummary, HarnessError> {
-    let full = crate::load_scenario(path)?;
-    let opts = options_for(full.crossval(), ladder, long, horizon)?;
-    let grid = full.grid();
-    let output_step = grid.control_step * grid.output_every as f64;
-    let scenario = cut_at(full.duration(), output_step, opts.horizon)
-        .and_then(|d| full.with_duration(d))
-        .unwrap_or(full);
+    let (scenario, opts) = studied_scenario(path, ladder, long, horizon)?;
     let s = scenario.as_ref();
     let substeps = s.substeps(PlantKind::Analytic) * 4;
     let finest = opts.ladder.last().copied().unwrap_or(1);
@@ -277,13 +289,7 @@ pub fn peer_file(
     out: &Path,
     peer: &PeerOptions,
 ) -> Result<ThreeWay, HarnessError> {
-    let full = crate::load_scenario(path)?;
-    let opts = options_for(full.crossval(), ladder, long, horizon)?;
-    let grid = full.grid();
-    let output_step = grid.control_step * grid.output_every as f64;
-    let scenario = cut_at(full.duration(), output_step, opts.horizon)
-        .and_then(|d| full.with_duration(d))
-        .unwrap_or(full);
+    let (scenario, opts) = studied_scenario(path, ladder, long, horizon)?;
     let finest = opts.ladder.last().copied().unwrap_or(1);
     let result = crate::peer::three_way(scenario.as_ref(), finest, peer, &out.join("peer"))
         .map_err(|e| match e {
