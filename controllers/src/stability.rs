@@ -244,3 +244,36 @@ pub fn prop_2_3(d: &PositionModeData) -> Vec<Condition> {
     }
     out
 }
+
+/// The largest ‖Ω(0)‖ along a body axis of inertia `j_axis` = âᵀJâ from which the proof
+/// of Prop. 2.2 (attitude mode, fixed R_d so Ω_d = 0, no disturbance, no adaptive term)
+/// keeps the attitude in D₂ = {Ψ < ψ₂ < 2} for every ψ₂ < 2, at Ψ(R(0), R_d) = `psi0`.
+///
+/// Why: with M of eq. `aM` and Ω_d = 0, J ė_Ω = −k_R e_R − k_Ω e_Ω + (Je_Ω)^ e_Ω, so
+/// E = ½ e_Ω·Je_Ω + k_R Ψ has Ė = −k_Ω‖e_Ω‖² ≤ 0 (Ψ̇ = e_R·e_Ω, eq. `Psidot00`). Then
+/// k_R Ψ(t) ≤ E(0), and E(0) < 2k_R keeps Ψ(t) < 2 for all t: inside D₂, where LaSalle
+/// leaves only e_R = e_Ω = 0, i.e. R = R_d. The thesis states the domain D₂ (eq. `D2`)
+/// but not this condition on Ω(0) that keeps a trajectory in it; it is
+/// ½ âᵀJâ ‖Ω(0)‖² + k_R Ψ(0) < 2 k_R. Zero when `psi0` ≥ 2.
+pub fn attitude_mode_omega_bound(k_r: f64, j_axis: f64, psi0: f64) -> f64 {
+    if psi0 >= 2.0 {
+        return 0.0;
+    }
+    (2.0 * k_r * (2.0 - psi0) / j_axis).sqrt()
+}
+
+#[cfg(test)]
+mod domain_tests {
+    use super::attitude_mode_omega_bound;
+
+    #[test]
+    fn the_bound_is_where_the_energy_reaches_two_k_r() {
+        let (k_r, j) = (0.7, 5.6e-3);
+        for psi0 in [0.0, 0.5, 1.0, 1.9] {
+            let w = attitude_mode_omega_bound(k_r, j, psi0);
+            let energy = 0.5 * j * w * w + k_r * psi0;
+            assert!((energy - 2.0 * k_r).abs() < 1e-12 * k_r, "{psi0}: {energy}");
+        }
+        assert_eq!(attitude_mode_omega_bound(k_r, j, 2.0), 0.0);
+    }
+}

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
-use slung_harness::sweep::case_run::{apply, Base};
+use slung_harness::sweep::case_apply::{apply, Base};
 use slung_harness::sweep::cases::{case, case_count, cases};
 use slung_harness::sweep::table::columns;
 use slung_harness::sweep::Sweep;

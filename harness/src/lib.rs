@@ -14,6 +14,7 @@ pub mod plants;
 pub mod plot;
 pub mod recorded_run;
 pub mod replay;
+pub mod roa;
 pub mod run;
 pub mod run_record;
 pub mod scenario;

@@ -219,7 +219,7 @@ proptest! {
             if let Ok(base) = slung_harness::sweep::Base::load(&sweep) {
                 for i in 0..n.min(3) {
                     if let Ok(c) = slung_harness::sweep::cases::case(&sweep, i) {
-                        let _ = slung_harness::sweep::case_run::apply(&sweep, &base, &c);
+                        let _ = slung_harness::sweep::case_apply::apply(&sweep, &base, &c);
                     }
                 }
             }

@@ -135,3 +135,73 @@ fn other_mistakes_are_named() {
         &["dimension[1].key", "twice"],
     );
 }
+
+/// The keys of one system refused for the other, with the system named; `vehicle`
+/// checked against the model.
+#[test]
+fn keys_of_the_other_system_are_refused_on_load() {
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+    let load = |scenario: &str, body: &str| {
+        let text = format!("scenario = {:?}\n{body}", scenarios.join(scenario));
+        let s = Sweep::parse(&text, Path::new("keys.toml")).map_err(|e| e.to_string())?;
+        slung_harness::sweep::Base::load(&s)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    };
+    let payload = "[judge]\nsettle = 1.0\npayload_position = 0.1\n";
+    let refused = |scenario: &str, body: &str, words: &[&str]| {
+        let e = load(scenario, body).expect_err("should be refused");
+        for w in words {
+            assert!(e.contains(w), "error {e:?} should name {w:?}");
+        }
+    };
+    refused(
+        "ch4-rod.toml",
+        &format!("{payload}[[dimension]]\nkey = \"initial.Omega\"\nvalues = [1.0]\n"),
+        &["initial.Omega", "one quadrotor", "assembly"],
+    );
+    refused(
+        "ch3-five-link.toml",
+        &format!("{JUDGE}[[dimension]]\nkey = \"initial.payload_tilt\"\nvalues = [0.1]\n"),
+        &["initial.payload_tilt", "assembly", "one quadrotor"],
+    );
+    refused(
+        "ch4-rod.toml",
+        &format!("{JUDGE}[[dimension]]\nkey = \"initial.payload_tilt\"\nvalues = [0.1]\n"),
+        &["judge.position", "payload_position"],
+    );
+    refused(
+        "ch4-rod.toml",
+        &format!(
+            "{payload}[[dimension]]\nkey = \"model.thrust_scale\"\nvehicle = 3\nvalues = [0.9]\n"
+        ),
+        &["model.thrust_scale", "vehicle = 3", "2 vehicles"],
+    );
+    fails_naming(
+        &format!(
+            "{JUDGE}[[dimension]]\nkey = \"model.thrust_scale\"\nvehicle = 0\nvalues = [0.9]\n"
+        ),
+        &["model.thrust_scale", "vehicle = 0", "from 1"],
+    );
+    fails_naming(
+        &format!("{JUDGE}[[dimension]]\nkey = \"initial.v\"\nvehicle = 1\nvalues = [0.9]\n"),
+        &["initial.v", "vehicle is not used"],
+    );
+    fails_naming(
+        &format!("{JUDGE}[[dimension]]\nkey = \"initial.psi\"\nvalues = [0.5, 2.5]\n"),
+        &["initial.psi", "[0, 2]", "2.5"],
+    );
+    fails_naming(
+        &format!("{JUDGE}[[dimension]]\nkey = \"model.thrust_scale\"\nvalues = [0.0]\n"),
+        &["model.thrust_scale", "scale factor"],
+    );
+    // The keys of both apply to both.
+    load(
+        "ch4-rod.toml",
+        &format!(
+            "{payload}[[dimension]]\nkey = \"model.attachment_offset\"\nvehicle = 2\n\
+             axis = [0, 1, 0]\nvalues = [0.05]\n[[dimension]]\nkey = \"model.link_length\"\nvalues = [1.1]\n"
+        ),
+    )
+    .unwrap();
+}

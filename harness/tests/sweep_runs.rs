@@ -138,11 +138,13 @@ fn model_error_reaches_the_plant_but_not_the_controller() {
     assert!(zh > zn + 1e-4, "nominal z {zn}, heavier payload z {zh}");
     // And the scenario's own model is untouched by the case.
     let base = sweep::Base::load(&s).unwrap();
-    let nominal_mass = base.scenario.model.cable.last().unwrap().mass;
+    let payload_mass =
+        |system: &slung_models::System| system.as_vehicle().unwrap().cable.last().unwrap().mass;
+    let nominal_mass = payload_mass(base.scenario().system());
     let case = sweep::cases::case(&s, 1).unwrap();
-    let (changed, model) = sweep::case_run::apply(&s, &base, &case).unwrap();
-    assert_eq!(changed.model.cable.last().unwrap().mass, nominal_mass);
-    assert_eq!(model.cable.last().unwrap().mass, 1.5 * nominal_mass);
+    let applied = sweep::case_apply::apply(&s, &base, &case).unwrap();
+    assert_eq!(payload_mass(applied.scenario.system()), nominal_mass);
+    assert_eq!(payload_mass(&applied.plant_system), 1.5 * nominal_mass);
 }
 
 #[test]

@@ -14,6 +14,7 @@ pub mod export;
 pub mod model;
 pub mod plot;
 pub mod replay;
+pub mod roa;
 pub mod run;
 pub mod sweep;
 
@@ -52,6 +53,9 @@ pub enum Command {
     /// Run a scenario over grids and random draws of initial conditions, model errors and
     /// disturbances; write the outcome table (or `sweep merge` shard tables).
     Sweep(sweep::SweepArgs),
+    /// Map where a controller converges over a 2-D slice (a sweep of two grids), with the
+    /// thesis' proved domain; exit 1 when a case inside it did not converge.
+    Roa(roa::RoaArgs),
     /// Write a vehicle or assembly for another engine: MJCF, or URDF for MuJoCo, Drake or
     /// PyBullet.
     Export(export::ExportArgs),
@@ -89,6 +93,7 @@ pub fn execute(cli: Cli) -> Result<Verdict, crate::HarnessError> {
         Command::Bench(a) => bench::execute(a).map(|()| Verdict::Pass),
         Command::Replay(a) => replay::execute(a).map(|()| Verdict::Pass),
         Command::Sweep(a) => sweep::execute(a).map(|()| Verdict::Pass),
+        Command::Roa(a) => roa::execute(a),
         Command::Export(a) => export::execute(a).map(|()| Verdict::Pass),
     }
 }

@@ -1,20 +1,23 @@
-//! One case run and its outcome: the base scenario with the case's values applied (the
-//! plant gets the changed model, the controller keeps the scenario's nominal one), run
-//! on each plant of the sweep, judged against the sweep's thresholds.
+//! One case run and its outcome: the case applied to the base scenario
+//! ([`case_apply`](super::case_apply): the plant gets the changed model, the controller
+//! keeps the scenario's nominal one), run on each plant of the sweep, judged against the
+//! sweep's thresholds. The same for one quadrotor (judged by the vehicle and the last
+//! link's point mass) and for an assembly (judged by the rigid payload).
 
 use std::path::Path;
 use std::time::Instant;
 
-use slung_geometry::{exp_so3, Mat3, Vec3};
-use slung_models::{System, VehicleModel};
+use slung_geometry::Vec3;
+use slung_models::System;
 use slung_plant::{Input, SystemState};
 
+use super::case_apply::{apply, AppliedCase, Base};
 use super::cases::Case;
-use super::file::{Judge, Sweep, Target};
+use super::file::{Judge, Sweep};
+use super::rotor_scale::RotorScaledPlant;
 use crate::atomic_csv::AtomicCsv;
 use crate::plants::PlantKind;
 use crate::run::simulate;
-use crate::scenario::{Scenario, VehicleScenario};
 use crate::trace::TraceWriter;
 use crate::HarnessError;
 
@@ -47,11 +50,11 @@ pub struct PlantOutcome {
     pub verdict: Verdict,
     /// The error message of a failed or diverged-by-error run, else empty.
     pub error: String,
-    /// ‖x − x_d‖ of the vehicle at the last sample, m.
+    /// ‖x − x_d‖ of the vehicle at the last sample, m (one quadrotor).
     pub final_position_error: Option<f64>,
-    /// ‖x_payload − target‖ at the last sample, m (with a cable).
+    /// ‖x_payload − target‖ at the last sample, m (with a cable, or the rigid payload).
     pub final_payload_error: Option<f64>,
-    /// Ψ at the last sample.
+    /// Ψ at the last sample (of the vehicle, or of the rigid payload).
     pub final_psi: Option<f64>,
     /// The time after which every judged error stayed below its threshold, s (the end
     /// of the run when the last sample exceeds one).
@@ -62,7 +65,8 @@ pub struct PlantOutcome {
     pub saturation_time: Option<f64>,
     /// Wall time of the run, s.
     pub wall_seconds: f64,
-    /// The vehicle's position at every sample (for the plant difference).
+    /// The vehicle's (the rigid payload's) position at every sample (for the plant
+    /// difference).
     pub positions: Vec<Vec3>,
 }
 
@@ -73,8 +77,8 @@ pub struct CaseOutcome {
     pub case: Case,
     /// One per plant, in the sweep's order.
     pub plants: Vec<PlantOutcome>,
-    /// With two plants: the largest distance between their vehicle positions at the
-    /// same sample, m, over the samples both reached.
+    /// With two plants: the largest distance between their vehicle (rigid payload)
+    /// positions at the same sample, m, over the samples both reached.
     pub plant_difference: Option<f64>,
 }
 
@@ -85,133 +89,18 @@ impl CaseOutcome {
     }
 }
 
-/// The base scenario of a sweep, loaded once and shared by the cases.
-#[derive(Clone, Debug)]
-pub struct Base {
-    /// The scenario (duration replaced when the sweep says so).
-    pub scenario: VehicleScenario,
-}
-
-impl Base {
-    /// Loads the base scenario of `sweep`.
-    pub fn load(sweep: &Sweep) -> Result<Self, HarnessError> {
-        let kind = crate::scenario::scenario_kind(&sweep.scenario)?;
-        if kind == crate::scenario::ScenarioKind::Assembly {
-            return Err(HarnessError::scenario(
-                &sweep.path,
-                format!(
-                    "scenario = {}: an assembly scenario (Ch. 4); sweeps support vehicle \
-                     scenarios (Ch. 2–3) so far",
-                    sweep.scenario.display()
-                ),
-            ));
-        }
-        let mut scenario = VehicleScenario::load(&sweep.scenario)?;
-        if let Some(d) = sweep.duration {
-            scenario = scenario.with_duration(d).ok_or_else(|| {
-                HarnessError::scenario(
-                    &sweep.path,
-                    format!(
-                        "duration = {d} is not a whole number of control steps ({} s)",
-                        scenario.control_step
-                    ),
-                )
-            })?;
-        }
-        // Every key must apply to this scenario's model.
-        for d in &sweep.dimensions {
-            let needs_cable = matches!(
-                d.target,
-                Target::LinkDeflection
-                    | Target::PayloadMass
-                    | Target::LinkMass
-                    | Target::LinkLength
-            );
-            if needs_cable && scenario.model.cable.is_empty() {
-                return Err(HarnessError::scenario(
-                    &sweep.path,
-                    format!(
-                        "dimension key = \"{}\": the scenario's model has no cable",
-                        d.key
-                    ),
-                ));
-            }
-        }
-        if sweep.judge.payload_position.is_some() && scenario.model.cable.is_empty() {
-            return Err(HarnessError::scenario(
-                &sweep.path,
-                "judge.payload_position: the scenario's model has no cable (no payload)",
-            ));
-        }
-        Ok(Self { scenario })
-    }
-}
-
-fn axis(a: &[f64; 3]) -> Vec3 {
-    Vec3::new(a[0], a[1], a[2])
-}
-
-/// The scenario of `case` (initial state and disturbance changed) and the model its
-/// plants simulate.
-pub fn apply(
-    sweep: &Sweep,
-    base: &Base,
-    case: &Case,
-) -> Result<(VehicleScenario, VehicleModel), String> {
-    let mut s = base.scenario.clone();
-    let mut model = s.model.clone();
-    for (d, &value) in sweep.dimensions.iter().zip(&case.values) {
-        let a = axis(&d.axis);
-        match d.target {
-            Target::RotationAngle => s.initial.body.r = exp_so3(&(value * a)),
-            Target::RandomRotation => {
-                let r = case.rotation.ok_or("random rotation missing")?;
-                s.initial.body.r = Mat3::from_row_slice(&r);
-            }
-            Target::LinkDeflection => {
-                let q = exp_so3(&(value * a)) * Vec3::z();
-                for l in &mut s.initial.links {
-                    l.q = q;
-                    l.omega = Vec3::zeros();
-                }
-            }
-            Target::Omega => s.initial.body.omega = value * a,
-            Target::Velocity => s.initial.body.v = value * a,
-            Target::PositionOffset => s.initial.body.x += value * a,
-            Target::QuadrotorMass => model.quadrotor.mass *= value,
-            Target::QuadrotorInertia => model.quadrotor.inertia *= value,
-            Target::PayloadMass => {
-                if let Some(last) = model.cable.last_mut() {
-                    last.mass *= value;
-                }
-            }
-            Target::LinkMass => model.cable.iter_mut().for_each(|l| l.mass *= value),
-            Target::LinkLength => model.cable.iter_mut().for_each(|l| {
-                // The link's centre of mass stays at the same fraction of its length.
-                l.length *= value;
-                l.center_of_mass *= value;
-            }),
-            Target::DisturbanceX => s.delta_x = value * a,
-            Target::DisturbanceR => s.delta_r = value * a,
-        }
-    }
-    model
-        .validate()
-        .map_err(|e| format!("the case's model: {e}"))?;
-    Ok((s, model))
-}
-
 /// What the judge sees at one sample.
 struct Errors {
     t: f64,
-    position: f64,
+    position: Option<f64>,
     payload: Option<f64>,
     psi: f64,
 }
 
 impl Errors {
     fn over(&self, j: &Judge) -> bool {
-        j.position.is_some_and(|p| self.position >= p)
+        j.position
+            .is_some_and(|p| self.position.is_some_and(|e| e >= p))
             || j.payload_position
                 .is_some_and(|p| self.payload.is_some_and(|e| e >= p))
             || j.psi.is_some_and(|p| self.psi >= p)
@@ -227,9 +116,9 @@ pub fn run_case(sweep: &Sweep, base: &Base, case: &Case, traces: Option<&Path>) 
         .iter()
         .map(|&kind| match &applied {
             Err(e) => failed(e.clone(), 0.0),
-            Ok((s, model)) => {
+            Ok(case) => {
                 let dir = traces.map(|t| t.join(kind.name()));
-                run_plant(sweep, s, model, kind, dir.as_deref())
+                run_plant(sweep, case, kind, dir.as_deref())
             }
         })
         .collect();
@@ -264,30 +153,43 @@ fn failed(error: String, wall: f64) -> PlantOutcome {
     }
 }
 
+fn axis(a: &[f64; 3]) -> Vec3 {
+    Vec3::new(a[0], a[1], a[2])
+}
+
 fn run_plant(
     sweep: &Sweep,
-    s: &VehicleScenario,
-    model: &VehicleModel,
+    case: &AppliedCase,
     kind: PlantKind,
     traces: Option<&Path>,
 ) -> PlantOutcome {
     let start = Instant::now();
-    let plant_system = System::Vehicle(model.clone());
-    let mut plant = match s.build_plant_with(kind, &plant_system, s.substeps(kind)) {
-        Ok(p) => p,
+    let s = case.scenario.as_ref();
+    let plant_system = &case.plant_system;
+    let mut plant = match s.build_plant_with(kind, plant_system, s.substeps(kind)) {
+        Ok(p) if case.thrust_scale.iter().all(|&k| k == 1.0) => p,
+        Ok(p) => Box::new(RotorScaledPlant::new(p, case.thrust_scale.clone())),
         Err(e) => return failed(e.to_string(), start.elapsed().as_secs_f64()),
     };
     // The controller of the scenario: designed from its nominal model.
     let mut controller = s.controller();
     let columns = controller.diagnostic_columns();
     let find = |name: &str| columns.iter().position(|c| c == name);
-    let (psi_col, xd_cols) = (
-        find("Psi"),
-        match (find("xd1"), find("xd2"), find("xd3")) {
-            (Some(a), Some(b), Some(c)) => Some([a, b, c]),
-            _ => None,
-        },
-    );
+    let find3 = |p: &str| match (
+        find(&format!("{p}1")),
+        find(&format!("{p}2")),
+        find(&format!("{p}3")),
+    ) {
+        (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+        _ => None,
+    };
+    // One quadrotor: its Ψ(R, R_c) and x_d; an assembly: the payload's Ψ₀ and x₀d.
+    let assembly = matches!(plant_system, System::Assembly(_));
+    let (psi_col, xd_cols) = if assembly {
+        (find("Psi0"), find3("x0d"))
+    } else {
+        (find("Psi"), find3("xd"))
+    };
     let sat_cols: Vec<usize> = columns
         .iter()
         .enumerate()
@@ -299,16 +201,20 @@ fn run_plant(
         .map(|(i, _)| i)
         .collect();
     let judge = &sweep.judge;
-    let cable_length: f64 = model.cable.iter().map(|l| l.length).sum();
-    let has_cable = !model.cable.is_empty();
-    let output_step = s.output_step();
+    let cable_length = match plant_system {
+        System::Vehicle(m) => m.cable.iter().map(|l| l.length).sum(),
+        System::Assembly(_) => 0.0,
+    };
+    let has_payload = plant_system.link_count() > 0 || assembly;
+    let grid = s.grid();
+    let output_step = grid.control_step * grid.output_every as f64;
     let mut errors: Vec<Errors> = Vec::new();
     let mut positions = Vec::new();
     let mut peak = 0.0f64;
     let mut saturated_samples = 0usize;
 
     let mut writers = match traces {
-        Some(dir) => match open_traces(dir, &plant_system, &columns) {
+        Some(dir) => match open_traces(dir, plant_system, &columns) {
             Ok(w) => Some(w),
             Err(e) => return failed(e.to_string(), start.elapsed().as_secs_f64()),
         },
@@ -316,7 +222,7 @@ fn run_plant(
     };
     let target = axis(&judge.target);
     let result = simulate(
-        &s.grid(),
+        &grid,
         plant.as_mut(),
         controller.as_mut(),
         false,
@@ -327,34 +233,58 @@ fn run_plant(
                     c.write(d)?;
                 }
             }
-            let body = state.vehicle(&plant_system, 0);
             let xd = match (xd_cols, diag) {
                 (Some([a, b, c]), Some(d)) => Vec3::new(d[a], d[b], d[c]),
                 _ => target,
             };
-            let psi = match (psi_col, diag) {
-                (Some(i), Some(d)) => d[i],
-                _ => 0.5 * (3.0 - body.r.trace()),
+            let sample = match state.rigid_payload() {
+                // The rigid payload is what the Ch. 4 controller steers.
+                Some(p) => {
+                    let goal = judge.payload_target.map(|t| axis(&t)).unwrap_or(xd);
+                    let psi = match (psi_col, diag) {
+                        (Some(i), Some(d)) => d[i],
+                        _ => 0.5 * (3.0 - p.r.trace()),
+                    };
+                    positions.push(p.x);
+                    Errors {
+                        t: state.t(),
+                        position: None,
+                        payload: Some((p.x - goal).norm()),
+                        psi,
+                    }
+                }
+                None => {
+                    let body = state.vehicle(plant_system, 0);
+                    let psi = match (psi_col, diag) {
+                        (Some(i), Some(d)) => d[i],
+                        _ => 0.5 * (3.0 - body.r.trace()),
+                    };
+                    let payload = if has_payload {
+                        let points = state.link_points(plant_system, 0);
+                        points.last().map(|p| {
+                            let goal = judge
+                                .payload_target
+                                .map(|t| axis(&t))
+                                .unwrap_or(xd + cable_length * Vec3::z());
+                            (p.x - goal).norm()
+                        })
+                    } else {
+                        None
+                    };
+                    positions.push(body.x);
+                    Errors {
+                        t: state.t(),
+                        // No x_d (attitude mode without a position): no position error.
+                        position: xd
+                            .iter()
+                            .all(|c| c.is_finite())
+                            .then(|| (body.x - xd).norm()),
+                        payload,
+                        psi,
+                    }
+                }
             };
-            let payload = if has_cable {
-                let points = state.link_points(&plant_system, 0);
-                points.last().map(|p| {
-                    let goal = judge
-                        .payload_target
-                        .map(|t| axis(&t))
-                        .unwrap_or(xd + cable_length * Vec3::z());
-                    (p.x - goal).norm()
-                })
-            } else {
-                None
-            };
-            errors.push(Errors {
-                t: state.t(),
-                position: (body.x - xd).norm(),
-                payload,
-                psi,
-            });
-            positions.push(body.x);
+            errors.push(sample);
             peak = peak.max(inputs.iter().map(|u| u.f).sum());
             if let Some(d) = diag {
                 if sat_cols.iter().any(|&i| d[i] != 0.0) {
@@ -377,7 +307,7 @@ fn run_plant(
     let mut out = PlantOutcome {
         verdict: Verdict::Converged,
         error: String::new(),
-        final_position_error: last.map(|e| e.position),
+        final_position_error: last.and_then(|e| e.position),
         final_payload_error: last.and_then(|e| e.payload),
         final_psi: last.map(|e| e.psi),
         settling_time: None,

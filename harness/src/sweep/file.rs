@@ -47,6 +47,7 @@ struct DimensionSection {
     normal: Option<[f64; 2]>,
     lognormal: Option<[f64; 2]>,
     psi: Option<[f64; 2]>,
+    vehicle: Option<usize>,
 }
 
 /// What a dimension changes.
@@ -54,6 +55,8 @@ struct DimensionSection {
 pub enum Target {
     /// R(0) = exp(θ â), θ in rad.
     RotationAngle,
+    /// R(0) = exp(θ â) with Ψ(R(0), I) = 1 − cos θ equal to the value (0 ≤ Ψ ≤ 2).
+    Psi,
     /// R(0) a uniformly random rotation with Ψ(R(0), I) in bounds; the value is its Ψ.
     RandomRotation,
     /// Every link at this angle (rad) from e₃, tilted about `axis`, at rest.
@@ -78,11 +81,86 @@ pub enum Target {
     DisturbanceX,
     /// Δ_R = value · â, N m (replaces the scenario's).
     DisturbanceR,
+    /// The payload's R₀(0) = exp(θ â) (Ch. 4), θ in rad.
+    PayloadTilt,
+    /// The plant's attachment point ρᵢ + value · â, m (Ch. 4; one vehicle or all).
+    AttachmentOffset,
+    /// The plant's rotors of one vehicle (or all) give value × the commanded f and M.
+    ThrustScale,
+}
+
+/// Which systems a key applies to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Applies {
+    /// One quadrotor with its cable (Ch. 2–3) only.
+    Vehicle,
+    /// The payload assembly (Ch. 4) only.
+    Assembly,
+    /// Both.
+    Both,
+}
+
+impl Target {
+    /// The systems this key applies to.
+    pub fn applies(self) -> Applies {
+        use Target::*;
+        match self {
+            RotationAngle | Psi | RandomRotation | Omega | DisturbanceX | DisturbanceR => {
+                Applies::Vehicle
+            }
+            PayloadTilt | AttachmentOffset => Applies::Assembly,
+            LinkDeflection | Velocity | PositionOffset | QuadrotorMass | QuadrotorInertia
+            | PayloadMass | LinkMass | LinkLength | ThrustScale => Applies::Both,
+        }
+    }
+
+    /// What the value is, with its unit, for a plot axis.
+    pub fn label(self) -> &'static str {
+        use Target::*;
+        match self {
+            RotationAngle => "θ of R(0) = exp(θ â), rad",
+            Psi => "Ψ(R(0), I)",
+            RandomRotation => "Ψ(R(0), I) of a random R(0)",
+            LinkDeflection => "link deflection from e₃, rad",
+            Omega => "Ω(0) along â, rad/s",
+            Velocity => "v(0) along â, m/s",
+            PositionOffset => "x(0) offset along â, m",
+            QuadrotorMass => "quadrotor mass × (plant)",
+            QuadrotorInertia => "quadrotor inertia × (plant)",
+            PayloadMass => "payload mass × (plant)",
+            LinkMass => "link mass × (plant)",
+            LinkLength => "link length × (plant)",
+            DisturbanceX => "Δ_x along â, N",
+            DisturbanceR => "Δ_R along â, N m",
+            PayloadTilt => "payload tilt θ, R₀(0) = exp(θ â), rad",
+            AttachmentOffset => "attachment offset along â, m (plant)",
+            ThrustScale => "rotor strength × (plant)",
+        }
+    }
+
+    /// True for a key that takes `vehicle = i` (one vehicle of an assembly, or all).
+    pub fn takes_vehicle(self) -> bool {
+        matches!(self, Target::AttachmentOffset | Target::ThrustScale)
+    }
+
+    /// True for a key whose value scales a model quantity (must be > 0).
+    pub fn is_scale(self) -> bool {
+        matches!(
+            self,
+            Target::QuadrotorMass
+                | Target::QuadrotorInertia
+                | Target::PayloadMass
+                | Target::LinkMass
+                | Target::LinkLength
+                | Target::ThrustScale
+        )
+    }
 }
 
 /// Every key a dimension may name, with what it changes and whether it takes `axis`.
 pub const KEYS: &[(&str, Target, bool)] = &[
     ("initial.rotation_angle", Target::RotationAngle, true),
+    ("initial.psi", Target::Psi, true),
     ("initial.random_rotation", Target::RandomRotation, false),
     ("initial.link_deflection", Target::LinkDeflection, true),
     ("initial.Omega", Target::Omega, true),
@@ -95,6 +173,9 @@ pub const KEYS: &[(&str, Target, bool)] = &[
     ("model.link_length", Target::LinkLength, false),
     ("disturbance.delta_x", Target::DisturbanceX, true),
     ("disturbance.delta_R", Target::DisturbanceR, true),
+    ("initial.payload_tilt", Target::PayloadTilt, true),
+    ("model.attachment_offset", Target::AttachmentOffset, true),
+    ("model.thrust_scale", Target::ThrustScale, false),
 ];
 
 /// How a dimension's values come about.
@@ -130,6 +211,9 @@ pub struct Dimension {
     pub axis: [f64; 3],
     /// Its values.
     pub values: Values,
+    /// For the keys that take one: the vehicle changed, from 0 (`vehicle = i` is
+    /// 1-based in the file); `None` for every vehicle.
+    pub vehicle: Option<usize>,
 }
 
 /// What a case must do to count as converged.
@@ -341,6 +425,18 @@ fn check_dimension(d: DimensionSection, i: usize) -> Result<Dimension, String> {
             [a[0] / n, a[1] / n, a[2] / n]
         }
     };
+    let vehicle = match d.vehicle {
+        None => None,
+        Some(_) if !target.takes_vehicle() => {
+            return Err(format!("{name}: vehicle is not used by this key"))
+        }
+        Some(0) => {
+            return Err(format!(
+                "{name}: vehicle = 0: vehicles are numbered from 1, in model order"
+            ))
+        }
+        Some(i) => Some(i - 1),
+    };
     let mut given = Vec::new();
     if let Some((a, b, n)) = d.linspace {
         finite(&format!("{name}: linspace[0]"), a)?;
@@ -420,26 +516,32 @@ fn check_dimension(d: DimensionSection, i: usize) -> Result<Dimension, String> {
             "{name}: initial.random_rotation takes psi = [lo, hi]"
         ));
     }
-    if matches!(
-        target,
-        Target::QuadrotorMass
-            | Target::QuadrotorInertia
-            | Target::PayloadMass
-            | Target::LinkMass
-            | Target::LinkLength
-    ) {
+    if target.is_scale() {
         if let Values::Grid(v) = &values {
             if let Some(x) = v.iter().find(|x| **x <= 0.0) {
                 return Err(format!("{name}: a scale factor must be > 0, got {x}"));
             }
         }
-        if matches!(values, Values::Normal(..) | Values::Uniform(..)) {
-            if let Values::Uniform(a, _) = values {
-                if a <= 0.0 {
-                    return Err(format!(
-                        "{name}: a scale factor must be > 0: uniform from {a}"
-                    ));
+        if let Values::Uniform(a, _) = values {
+            if a <= 0.0 {
+                return Err(format!(
+                    "{name}: a scale factor must be > 0: uniform from {a}"
+                ));
+            }
+        }
+    }
+    if target == Target::Psi {
+        match &values {
+            Values::Grid(v) => {
+                if let Some(x) = v.iter().find(|x| !(0.0..=2.0).contains(*x)) {
+                    return Err(format!("{name}: Ψ must be in [0, 2], got {x}"));
                 }
+            }
+            Values::Uniform(a, b) if *a >= 0.0 && *b <= 2.0 => {}
+            _ => {
+                return Err(format!(
+                    "{name}: Ψ takes a grid or a uniform draw within [0, 2]"
+                ))
             }
         }
     }
@@ -448,5 +550,6 @@ fn check_dimension(d: DimensionSection, i: usize) -> Result<Dimension, String> {
         target,
         axis,
         values,
+        vehicle,
     })
 }

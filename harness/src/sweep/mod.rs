@@ -4,12 +4,16 @@
 //!
 //! * [`file`](mod@file): the sweep file and its checks;
 //! * [`cases`]: case generation, ids, seeded draws and the shard of a case;
+//! * [`case_apply`]: a case applied to the base scenario (vehicle or assembly);
+//! * [`rotor_scale`]: the plant of a weaker (or stronger) vehicle;
 //! * [`case_run`]: one case run on each plant and its outcome;
 //! * [`table`]: the outcome table (CSV, Parquet) and the rows file kept while running.
 
+pub mod case_apply;
 pub mod case_run;
 pub mod cases;
 pub mod file;
+pub mod rotor_scale;
 pub mod table;
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -21,7 +25,8 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-pub use case_run::{Base, CaseOutcome, PlantOutcome, Verdict};
+pub use case_apply::{apply, AppliedCase, Base, BaseScenario};
+pub use case_run::{CaseOutcome, PlantOutcome, Verdict};
 pub use cases::{case_count, shard_of, Case};
 pub use file::Sweep;
 
