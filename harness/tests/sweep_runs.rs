@@ -270,7 +270,8 @@ fn the_parquet_table_reads_in_pyarrow() {
 
 /// The Slurm array script, run as Slurm would run each task (the environment of
 /// `sbatch --array=1-2`, without a Slurm), then `slung sweep merge`: equal to the
-/// unsharded table. (A run under a real Slurm is not tested: docs/sweeps.md.)
+/// unsharded table. The same under a real single-node Slurm is the ignored test in
+/// sweep_slurm.rs (docs/sweeps.md says how to run it).
 #[test]
 fn the_slurm_array_script_shards_and_merges() {
     let tmp = tempfile::tempdir().unwrap();
