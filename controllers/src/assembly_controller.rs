@@ -207,8 +207,21 @@ impl PayloadAssemblyController {
         free_axis: PayloadFreeAxis,
         x0_d: Vec3,
         scales: &AssemblyLqrScales,
+        attitude: AssemblyAttitudeGains,
+        integral: bool,
+    ) -> Result<Self, String> {
+        Self::design_with_k_z(model, free_axis, x0_d, scales, attitude, integral, None)
+    }
+
+    /// [`design`](Self::design) with k_z given (`Some`) instead of searched for.
+    pub fn design_with_k_z(
+        model: &PayloadAssembly,
+        free_axis: PayloadFreeAxis,
+        x0_d: Vec3,
+        scales: &AssemblyLqrScales,
         mut attitude: AssemblyAttitudeGains,
         integral: bool,
+        k_z: Option<f64>,
     ) -> Result<Self, String> {
         let lin = AssemblyLinearization::with_equilibrium(
             model,
@@ -219,7 +232,10 @@ impl PayloadAssemblyController {
         let int = if integral {
             let mut i =
                 AssemblyIntegral::from_lqr(&lin, &design, 1.0, 1.0).map_err(|e| e.to_string())?;
-            i.k_z = i.best_gain(&lin, &design.gains);
+            i.k_z = match k_z {
+                Some(k) => k,
+                None => i.best_gain(&lin, &design.gains)?,
+            };
             Some(i)
         } else {
             attitude.k_i = 0.0;

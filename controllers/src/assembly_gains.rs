@@ -407,7 +407,15 @@ impl AssemblyIntegral {
     /// damping (rod of the tests: rate 0.22 s⁻¹ at k_z = 1, 0.59 at the knee k_z = 6.0,
     /// 0.65 at 30, 0.62 at 100, where max |Im λ/Re λ| has grown from 4.5 to 23), so the
     /// maximiser would buy the last few per cent of rate with lightly damped modes.
-    pub fn best_gain(&self, lin: &AssemblyLinearization, gains: &AssemblyGains) -> f64 {
+    ///
+    /// An error when no k_z of the grid gives a computable rate (the eigenvalues of the
+    /// augmented loop did not converge: seen on the 103-state loop of the four-vehicle,
+    /// five-link box, where nalgebra's Schur iteration does not converge even balanced).
+    pub fn best_gain(
+        &self,
+        lin: &AssemblyLinearization,
+        gains: &AssemblyGains,
+    ) -> Result<f64, String> {
         let rate = |lk: f64| {
             let mut s = self.clone();
             s.k_z = 10f64.powf(lk);
@@ -420,13 +428,20 @@ impl AssemblyIntegral {
             })
             .collect();
         let top = grid.iter().map(|g| g.1).fold(f64::NEG_INFINITY, f64::max);
+        if !top.is_finite() {
+            return Err(format!(
+                "the decay rate of the linearised loop with the integral ({} states) could \
+                 not be computed for any k_z in [10⁻², 10²] (its eigenvalues did not \
+                 converge); give k_z",
+                lin.b.nrows() * 2 + lin.b.ncols()
+            ));
+        }
         let target = 0.9 * top;
-        let k = grid
-            .iter()
-            .position(|g| g.1 >= target)
-            .expect("the maximum is on the grid");
+        let Some(k) = grid.iter().position(|g| g.1 >= target) else {
+            return Err("the decay rate's maximum is not on its grid".into());
+        };
         if k == 0 {
-            return 10f64.powf(grid[0].0);
+            return Ok(10f64.powf(grid[0].0));
         }
         let (mut lo, mut hi) = (grid[k - 1].0, grid[k].0);
         for _ in 0..30 {
@@ -437,6 +452,6 @@ impl AssemblyIntegral {
                 lo = mid;
             }
         }
-        10f64.powf(hi)
+        Ok(10f64.powf(hi))
     }
 }

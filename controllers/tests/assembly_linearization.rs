@@ -390,7 +390,7 @@ fn rod_integral_loop_is_hurwitz() {
     let design = AssemblyGains::lqr(&lin, &AssemblyLqrScales::default()).unwrap();
     let mut int = AssemblyIntegral::from_lqr(&lin, &design, 1.0, 1.0).unwrap();
     let r1 = int.decay_rate(&lin, &design.gains);
-    int.k_z = int.best_gain(&lin, &design.gains);
+    int.k_z = int.best_gain(&lin, &design.gains).unwrap();
     let rb = int.decay_rate(&lin, &design.gains);
     let aug = int.augmented_loop(&lin, &design.gains);
     println!(

@@ -402,3 +402,28 @@ fn tilted_box_with_curved_cables_is_stabilised() {
         "{d:?}"
     );
 }
+
+/// The k_z search on the 4 × 5-link box: its 104-state loop's eigenvalues do not
+/// converge in nalgebra's Schur iteration, which used to loop for ever; the design now
+/// returns an error that says to give k_z, and with k_z given it designs.
+#[test]
+fn box_integral_design_reports_what_it_cannot_compute() {
+    let model = thesis_box();
+    let design = |k_z| {
+        PayloadAssemblyController::design_with_k_z(
+            &model,
+            PayloadFreeAxis::None,
+            Vec3::new(0.44, 0.78, -0.5),
+            &AssemblyLqrScales::default(),
+            AssemblyAttitudeGains::default(),
+            true,
+            k_z,
+        )
+    };
+    let Err(e) = design(None) else {
+        panic!("the k_z search cannot succeed here")
+    };
+    assert!(e.contains("give k_z") && e.contains("104 states"), "{e}");
+    let law = design(Some(1.0)).unwrap();
+    assert_eq!(law.integral.as_ref().map(|i| i.k_z), Some(1.0));
+}

@@ -31,21 +31,7 @@ fn options(out: &Path) -> SweepOptions {
 
 /// The table without its wall-time columns, as CSV text.
 fn without_wall(dir: &Path) -> String {
-    let (header, rows) = table::read_csv(&dir.join(table::CSV_NAME)).unwrap();
-    let keep: Vec<usize> = (0..header.len())
-        .filter(|&i| !table::is_wall_column(&header[i]))
-        .collect();
-    let line = |r: &[String]| {
-        keep.iter()
-            .map(|&i| r[i].clone())
-            .collect::<Vec<_>>()
-            .join(",")
-    };
-    let mut s = line(&header) + "\n";
-    for r in &rows {
-        s += &(line(r) + "\n");
-    }
-    s
+    table::without_wall_times(dir).unwrap()
 }
 
 fn column(dir: &Path, name: &str) -> Vec<String> {

@@ -38,12 +38,34 @@ pub enum DesignError {
     NotStabilizable(String),
 }
 
-/// The largest real part of the eigenvalues of a square matrix: negative iff Hurwitz.
+/// QR sweeps per dimension allowed to the Schur decomposition of [`spectral_abscissa`].
+pub const SCHUR_SWEEPS_PER_DIMENSION: usize = 1000;
+
+/// The largest real part of the eigenvalues of a square matrix: negative iff Hurwitz;
+/// NaN when the eigenvalues cannot be computed (a non-finite entry, or no convergence),
+/// which no test of stability passes.
+///
+/// Why bounded: `complex_eigenvalues` runs nalgebra's Schur iteration with no limit on
+/// its sweeps, and it never returned on a 46-state closed loop of the Ch. 4 box with the
+/// integral terms (the k_z search of `AssemblyIntegral::best_gain`). The matrix is
+/// balanced first (Parlett–Reinsch: a diagonal similarity D⁻¹AD, same eigenvalues), as
+/// LAPACK's eigenvalue drivers do, which is what lets the QR iteration converge on
+/// badly scaled loops like that one.
 pub fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues()
-        .iter()
-        .map(|l| l.re)
-        .fold(f64::NEG_INFINITY, f64::max)
+    if !a.iter().all(|x| x.is_finite()) {
+        return f64::NAN;
+    }
+    let mut balanced = a.clone();
+    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut balanced);
+    let sweeps = SCHUR_SWEEPS_PER_DIMENSION * a.nrows().max(1);
+    match nalgebra::Schur::try_new(balanced, f64::EPSILON, sweeps) {
+        Some(s) => s
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| l.re)
+            .fold(f64::NEG_INFINITY, f64::max),
+        None => f64::NAN,
+    }
 }
 
 /// True when every eigenvalue of `a` has a negative real part.
@@ -65,5 +87,24 @@ pub(crate) fn check_finite(m: &DMatrix<f64>, what: &'static str) -> Result<(), D
         Ok(())
     } else {
         Err(DesignError::NonFinite(what))
+    }
+}
+
+#[cfg(test)]
+mod spectral_abscissa_tests {
+    use super::spectral_abscissa;
+    use nalgebra::DMatrix;
+
+    #[test]
+    fn it_is_the_largest_real_part_or_nan() {
+        // Eigenvalues −1 ± 2i and −3, badly scaled by a diagonal similarity.
+        let a = DMatrix::from_row_slice(3, 3, &[-1.0, 2.0, 0.0, -2.0, -1.0, 0.0, 0.0, 0.0, -3.0]);
+        let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 1e6, 1e-6]));
+        let scaled = d.clone() * &a * d.try_inverse().unwrap();
+        assert!((spectral_abscissa(&a) + 1.0).abs() < 1e-12);
+        assert!((spectral_abscissa(&scaled) + 1.0).abs() < 1e-9);
+        let mut bad = a.clone();
+        bad[(0, 1)] = f64::NAN;
+        assert!(spectral_abscissa(&bad).is_nan());
     }
 }

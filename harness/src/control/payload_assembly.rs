@@ -214,14 +214,16 @@ pub(crate) fn resolve_controller(
             "controller.mixer is on but no vehicle of the model has rotor data".to_string(),
         );
     }
-    let mut law =
-        PayloadAssemblyController::design(model, free_axis, x0_d, &scales, attitude, c.integral)
-            .map_err(|e| format!("[controller]: the gain design failed: {e}"))?;
+    let k_z = match c.k_z {
+        Some(k) => Some(positive("controller.k_z", Some(k), 1.0)?),
+        None => None,
+    };
+    let mut law = PayloadAssemblyController::design_with_k_z(
+        model, free_axis, x0_d, &scales, attitude, c.integral, k_z,
+    )
+    .map_err(|e| format!("[controller]: the gain design failed: {e}"))?;
     law.prediction = prediction;
     if let Some(i) = law.integral.as_mut() {
-        if let Some(k) = c.k_z {
-            i.k_z = positive("controller.k_z", Some(k), 1.0)?;
-        }
         if let Some(s) = c.sigma {
             i.sigma = positive("controller.sigma", Some(s), 1.0)?;
         }

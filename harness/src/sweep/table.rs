@@ -67,6 +67,26 @@ pub fn is_wall_column(name: &str) -> bool {
     name.ends_with("_wall_seconds")
 }
 
+/// The outcome table in `dir` as CSV text without its wall-time columns: what two runs
+/// of the same sweep (any shards, threads, resumptions) must agree on byte for byte.
+pub fn without_wall_times(dir: &Path) -> Result<String, HarnessError> {
+    let (header, rows) = read_csv(&dir.join(CSV_NAME))?;
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !is_wall_column(&header[i]))
+        .collect();
+    let line = |r: &[String]| {
+        keep.iter()
+            .map(|&i| r[i].as_str())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let mut s = line(&header) + "\n";
+    for r in &rows {
+        s += &(line(r) + "\n");
+    }
+    Ok(s)
+}
+
 /// A number as the table writes it: the shortest text that reads back to the same
 /// double; empty for none.
 fn number(v: Option<f64>) -> String {
