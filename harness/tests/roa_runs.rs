@@ -264,3 +264,49 @@ fn a_slice_is_two_grids() {
     let e = roa::slice(&s).unwrap_err().to_string();
     assert!(e.contains("exactly two"), "{e}");
 }
+
+/// A gain key changes the controller (its first moment doubles with k_R here, from rest
+/// at Ψ(0) = 0.5), and is refused where the controller has no such gain.
+#[test]
+fn gain_keys_change_the_controller() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = sweep_file(
+        tmp.path(),
+        "sweeps/scenarios/ch2-attitude-hold.toml",
+        "duration = 0.01\n[judge]\nsettle = 0.001\npsi = 2.0\n\
+         [[dimension]]\nkey = \"initial.psi\"\nvalues = [0.5]\n\
+         [[dimension]]\nkey = \"gain.k_R\"\nvalues = [1.0, 2.0]\n",
+    );
+    let out = tmp.path().join("out");
+    let mut o = options(&out);
+    o.keep_traces = true;
+    sweep::run(&s, &o).unwrap();
+    let first = |case: &str| {
+        let (h, rows) =
+            table::read_csv(&out.join("traces").join(case).join("analytic/control.csv")).unwrap();
+        let i = h.iter().position(|c| c == "M1_cmd").unwrap();
+        rows[0][i].parse::<f64>().unwrap()
+    };
+    let (m1, m2) = (first("c000000"), first("c000001"));
+    assert!(m1.abs() > 0.1, "{m1}");
+    assert!((m2 - 2.0 * m1).abs() < 1e-12 * m1.abs(), "{m1} {m2}");
+    for (scenario, key) in [
+        ("scenarios/ch3-five-link.toml", "gain.k_x"),
+        ("scenarios/ch3-open-loop-swing.toml", "gain.k_R"),
+    ] {
+        let path = tmp.path().join("bad.toml");
+        std::fs::write(
+            &path,
+            format!(
+                "scenario = {:?}\n[judge]\nsettle = 0.1\npsi = 0.1\n\
+                 [[dimension]]\nkey = \"{key}\"\nvalues = [1.5]\n",
+                repo(scenario)
+            ),
+        )
+        .unwrap();
+        let e = Base::load(&Sweep::load(&path).unwrap())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key) && e.contains("no such gain"), "{e}");
+    }
+}

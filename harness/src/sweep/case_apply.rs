@@ -1,15 +1,19 @@
 //! A case applied to the base scenario: the scenario its plants start from (initial
 //! state and disturbance changed) and the system they simulate (the model changed),
 //! while the controller keeps the scenario's nominal model, so model error is what is
-//! swept (docs/sweeps.md). One quadrotor with its cable (Ch. 2–3) and the payload
-//! assembly (Ch. 4) are the two forms a base takes; the case runner sees neither.
+//! swept (docs/sweeps.md); gain keys change the controller's gains. One quadrotor with
+//! its cable (Ch. 2–3) and the payload assembly (Ch. 4) are the two forms a base takes;
+//! the case runner sees neither.
 
 use slung_geometry::{exp_so3, Mat3, Vec3};
 use slung_models::{CableLink, System};
 
 use super::cases::Case;
 use super::file::{Applies, Dimension, Sweep, Target};
-use crate::scenario::{AssemblyScenario, Scenario, ScenarioKind, VehicleScenario};
+use slung_controllers::Gain;
+
+use crate::control::payload_assembly::AssemblyControl;
+use crate::scenario::{AssemblyScenario, ControlSpec, Scenario, ScenarioKind, VehicleScenario};
 use crate::HarnessError;
 
 /// The base scenario of a sweep, in its own form.
@@ -129,6 +133,28 @@ impl Base {
             }
             _ => {}
         }
+        if d.target.is_gain() {
+            let supported = match &self.scenario {
+                BaseScenario::Vehicle(s) => match &s.control {
+                    ControlSpec::Geometric(_) => true,
+                    ControlSpec::FlexibleCable(_) => {
+                        matches!(d.target, Target::GainKR | Target::GainKOmega)
+                    }
+                    ControlSpec::OpenLoop(_) => false,
+                },
+                BaseScenario::Assembly(s) => {
+                    matches!(s.control, AssemblyControl::PayloadAssembly(_))
+                }
+            };
+            if !supported {
+                return Err(format!(
+                    "dimension key = \"{}\": the scenario's controller has no such gain (k_R \
+                     and k_Omega: every closed loop; k_x and k_v: kind = \"geometric\"; an \
+                     open loop has none)",
+                    d.key
+                ));
+            }
+        }
         if let BaseScenario::Vehicle(s) = &self.scenario {
             let needs_cable = matches!(
                 d.target,
@@ -172,6 +198,11 @@ fn rotation_with_psi(psi: f64, a: Vec3) -> Mat3 {
 fn scale_length(l: &mut CableLink, v: f64) {
     l.length *= v;
     l.center_of_mass *= v;
+}
+
+/// `g` × `v`.
+fn scale(g: &mut Gain, v: f64) {
+    g.0 *= v;
 }
 
 /// The scenario and plant system of `case`.
@@ -218,6 +249,28 @@ pub fn apply(sweep: &Sweep, base: &Base, case: &Case) -> Result<AppliedCase, Str
                     Target::DisturbanceX => s.delta_x = value * a,
                     Target::DisturbanceR => s.delta_r = value * a,
                     Target::ThrustScale => scales(&mut thrust_scale, d, value),
+                    // The controller's gains: the law the scenario's controller is built
+                    // from (its design, e.g. an LQR, is not redone).
+                    Target::GainKR | Target::GainKOmega | Target::GainKx | Target::GainKv => {
+                        match &mut s.control {
+                            ControlSpec::Geometric(g) => match d.target {
+                                Target::GainKR => scale(&mut g.law.attitude.k_r, value),
+                                Target::GainKOmega => scale(&mut g.law.attitude.k_omega, value),
+                                Target::GainKx => scale(&mut g.law.position.k_x, value),
+                                _ => scale(&mut g.law.position.k_v, value),
+                            },
+                            ControlSpec::FlexibleCable(c) => match d.target {
+                                Target::GainKR => scale(&mut c.law.attitude.k_r, value),
+                                Target::GainKOmega => scale(&mut c.law.attitude.k_omega, value),
+                                _ => {
+                                    return Err(format!("{}: not a gain of this controller", d.key))
+                                }
+                            },
+                            ControlSpec::OpenLoop(_) => {
+                                return Err(format!("{}: an open loop has no gains", d.key))
+                            }
+                        }
+                    }
                     Target::PayloadTilt | Target::AttachmentOffset => {
                         return Err(format!("{} is a key of an assembly", d.key))
                     }
@@ -275,14 +328,26 @@ pub fn apply(sweep: &Sweep, base: &Base, case: &Case) -> Result<AppliedCase, Str
                         }
                     }
                     Target::ThrustScale => scales(&mut thrust_scale, d, value),
+                    Target::GainKR | Target::GainKOmega => match &mut s.control {
+                        AssemblyControl::PayloadAssembly(c) => {
+                            if d.target == Target::GainKR {
+                                scale(&mut c.law.attitude.k_r, value)
+                            } else {
+                                scale(&mut c.law.attitude.k_omega, value)
+                            }
+                        }
+                        AssemblyControl::OpenLoop(_) => {
+                            return Err(format!("{}: an open loop has no gains", d.key))
+                        }
+                    },
                     Target::RotationAngle
                     | Target::Psi
                     | Target::RandomRotation
                     | Target::Omega
                     | Target::DisturbanceX
-                    | Target::DisturbanceR => {
-                        return Err(format!("{} is a key of one quadrotor", d.key))
-                    }
+                    | Target::DisturbanceR
+                    | Target::GainKx
+                    | Target::GainKv => return Err(format!("{} is a key of one quadrotor", d.key)),
                 }
             }
             model

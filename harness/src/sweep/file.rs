@@ -87,6 +87,14 @@ pub enum Target {
     AttachmentOffset,
     /// The plant's rotors of one vehicle (or all) give value × the commanded f and M.
     ThrustScale,
+    /// The controller's k_R × value (every vehicle's attitude loop).
+    GainKR,
+    /// The controller's k_Ω × value.
+    GainKOmega,
+    /// The controller's k_x × value (the Ch. 2 geometric controller).
+    GainKx,
+    /// The controller's k_v × value (the Ch. 2 geometric controller).
+    GainKv,
 }
 
 /// Which systems a key applies to.
@@ -105,12 +113,13 @@ impl Target {
     pub fn applies(self) -> Applies {
         use Target::*;
         match self {
-            RotationAngle | Psi | RandomRotation | Omega | DisturbanceX | DisturbanceR => {
-                Applies::Vehicle
-            }
+            RotationAngle | Psi | RandomRotation | Omega | DisturbanceX | DisturbanceR | GainKx
+            | GainKv => Applies::Vehicle,
             PayloadTilt | AttachmentOffset => Applies::Assembly,
             LinkDeflection | Velocity | PositionOffset | QuadrotorMass | QuadrotorInertia
-            | PayloadMass | LinkMass | LinkLength | ThrustScale => Applies::Both,
+            | PayloadMass | LinkMass | LinkLength | ThrustScale | GainKR | GainKOmega => {
+                Applies::Both
+            }
         }
     }
 
@@ -135,6 +144,10 @@ impl Target {
             PayloadTilt => "payload tilt θ, R₀(0) = exp(θ â), rad",
             AttachmentOffset => "attachment offset along â, m (plant)",
             ThrustScale => "rotor strength × (plant)",
+            GainKR => "k_R × (controller)",
+            GainKOmega => "k_Ω × (controller)",
+            GainKx => "k_x × (controller)",
+            GainKv => "k_v × (controller)",
         }
     }
 
@@ -153,6 +166,18 @@ impl Target {
                 | Target::LinkMass
                 | Target::LinkLength
                 | Target::ThrustScale
+                | Target::GainKR
+                | Target::GainKOmega
+                | Target::GainKx
+                | Target::GainKv
+        )
+    }
+
+    /// True for a key that changes the controller (not the plant).
+    pub fn is_gain(self) -> bool {
+        matches!(
+            self,
+            Target::GainKR | Target::GainKOmega | Target::GainKx | Target::GainKv
         )
     }
 }
@@ -176,6 +201,10 @@ pub const KEYS: &[(&str, Target, bool)] = &[
     ("initial.payload_tilt", Target::PayloadTilt, true),
     ("model.attachment_offset", Target::AttachmentOffset, true),
     ("model.thrust_scale", Target::ThrustScale, false),
+    ("gain.k_R", Target::GainKR, false),
+    ("gain.k_Omega", Target::GainKOmega, false),
+    ("gain.k_x", Target::GainKx, false),
+    ("gain.k_v", Target::GainKv, false),
 ];
 
 /// How a dimension's values come about.
