@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""MuJoCo RK4 and slung's analytic plant side by side, timed in one invocation.
+
+    python/benchmarks/mujoco_side_by_side.py [--slung target/release/slung] [--repeat N]
+
+For the Ch. 3 five-link vehicle (scenarios/ch3-open-loop-swing.toml) and the Ch. 4
+four-vehicle box (harness/tests/data/ch4-box-open-loop.toml), both open loop at a 1 ms
+step, this script
+
+1. writes the model as MJCF with `slung export` (the same body tree as the rapier plant,
+   point masses at the engine's link inertia) and a converged slung reference: the
+   scenario at 16 RKMK4 substeps per 1 ms step, a trace row every step;
+2. times MuJoCo: `mj_step(model, data, nstep=N)` with RK4 at 1 ms from the reference's
+   first state and inputs, N the scenario's steps (in MuJoCo's own C loop: no Python per
+   step), the fastest of `--repeat` runs;
+3. times slung: `slung bench SCENARIO` (the run loop's µs per 1 ms step on the analytic
+   plant with the open-loop schedule, the fastest of twenty);
+4. measures each side's accuracy at that step against the converged reference: slung's
+   1 ms run against it (largest position difference of any body over the run), and
+   MuJoCo replaying the reference's inputs at 1 ms (python/mujoco_peer.py, one RK4 step
+   per row) against it;
+
+and prints one table: µs per step of each, their ratio (slung's speed-up), and the two
+errors, so the comparison is at equal step and its accuracy is shown beside it.
+The MuJoCo error includes the models' own difference (MuJoCo's payload gap to the
+analytic plant converges to ≈ 1e-9 m on these models: docs/engine-convergence.md).
+
+Run it with the venv of scripts/bench-mujoco (which creates it and builds slung).
+"""
+
+import argparse
+import csv
+import json
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+import mujoco_peer  # noqa: E402
+
+CASES = [
+    ("Ch. 3 five-link vehicle", "scenarios/ch3-open-loop-swing.toml"),
+    ("Ch. 4 four-vehicle box", "harness/tests/data/ch4-box-open-loop.toml"),
+]
+REFERENCE_SUBSTEPS = 16
+STEP = 0.001
+
+
+def run(cmd):
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"{' '.join(map(str, cmd))} failed ({out.returncode}):\n{out.stderr}")
+    return out
+
+
+def variant(scenario, tmp, substeps):
+    """The scenario with its model path absolute, a row every control step, and
+    `substeps` RKMK4 steps per control step."""
+    text = scenario.read_text()
+    model = re.search(r'^file = "([^"]+)"', text, re.M)
+    if not model:
+        sys.exit(f"{scenario}: no [model] file")
+    absolute = (scenario.parent / model.group(1)).resolve()
+    text = text.replace(model.group(0), f'file = "{absolute}"')
+    text, n = re.subn(r"^output_step = .*$", f"output_step = {STEP}", text, flags=re.M)
+    if n != 1 or "[plant.analytic]" in text:
+        sys.exit(f"{scenario}: expected one output_step and no [plant.analytic]")
+    text += f"\n[plant.analytic]\nsubsteps = {substeps}\n"
+    path = tmp / f"{scenario.stem}-{substeps}.toml"
+    path.write_text(text)
+    return path, absolute
+
+
+def positions(trace_path):
+    with open(trace_path, newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    cols = [i for i, c in enumerate(header) if c.endswith((".x", ".y", ".z"))]
+    data = np.array([[float(r[i]) for i in cols] for r in rows[1:]])
+    return data.reshape(len(data), -1, 3)
+
+
+def mujoco_us_per_step(model_xml, trace_path, repeats):
+    """The fastest of `repeats` runs over the scenario's own length (held first inputs:
+    a longer run of the open-loop inputs leaves the scenario and can go unstable)."""
+    trace = mujoco_peer.Trace(str(trace_path))
+    peer = mujoco_peer.Peer(str(model_xml), trace)
+    peer.m.opt.timestep = STEP
+    steps = len(trace.rows) - 1
+    best = float("inf")
+    for _ in range(repeats):
+        peer.set_state(trace.rows[0])
+        peer.apply_inputs(trace.rows[0])
+        start = time.perf_counter()
+        mujoco.mj_step(peer.m, peer.d, nstep=steps)
+        best = min(best, time.perf_counter() - start)
+    return best / steps * 1e6
+
+
+def slung_us_per_step(slung, scenario):
+    out = run([slung, "bench", str(scenario), "--repeat", "20"])
+    for line in out.stdout.splitlines() + out.stderr.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 5 and cells[1] == "analytic":
+            return float(cells[4])
+    sys.exit(f"slung bench {scenario}: no analytic row in\n{out.stdout}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--slung", default=str(ROOT / "target/release/slung"))
+    ap.add_argument("--repeat", type=int, default=20, help="MuJoCo timings (the fastest counts)")
+    a = ap.parse_args()
+    rows = []
+    with tempfile.TemporaryDirectory() as t:
+        tmp = Path(t)
+        for name, rel in CASES:
+            scenario = ROOT / rel
+            coarse, model = variant(scenario, tmp, 1)
+            fine, _ = variant(scenario, tmp, REFERENCE_SUBSTEPS)
+            xml = tmp / f"{scenario.stem}.xml"
+            run([a.slung, "export", str(model), "--to", "mjcf", "--out", str(xml), "--force"])
+            for path in (coarse, fine):
+                run([a.slung, "run", str(path), "--out", str(tmp / path.stem), "--quiet"])
+            ref_trace = tmp / fine.stem / "trace.csv"
+            slung_err = float(
+                np.max(np.linalg.norm(positions(tmp / coarse.stem / "trace.csv") - positions(ref_trace), axis=2))
+            )
+            peer_json = tmp / f"{scenario.stem}-peer.json"
+            run([sys.executable, str(ROOT / "python/mujoco_peer.py"), str(xml), str(ref_trace),
+                 "--substeps", "1", "--json", str(peer_json)])
+            report = json.loads(peer_json.read_text())
+            mj_err = max(float(v["max"]["position"]) for v in report["bodies"].values())
+            t_mj = mujoco_us_per_step(xml, ref_trace, a.repeat)
+            t_sl = slung_us_per_step(a.slung, scenario)
+            rows.append((name, t_mj, t_sl, mj_err, slung_err))
+    print(f"MuJoCo {mujoco.__version__}, RK4 at {STEP * 1e3:g} ms; slung analytic plant, RKMK4 at "
+          f"{STEP * 1e3:g} ms; errors: largest position difference of any body from slung at "
+          f"{REFERENCE_SUBSTEPS} substeps, over the run\n")
+    print("| model | MuJoCo µs/step | slung µs/step | slung speed-up | MuJoCo error, m | slung error, m |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for name, t_mj, t_sl, e_mj, e_sl in rows:
+        print(f"| {name} | {t_mj:.2f} | {t_sl:.2f} | {t_mj / t_sl:.1f}× | {e_mj:.2e} | {e_sl:.2e} |")
+
+
+if __name__ == "__main__":
+    main()
