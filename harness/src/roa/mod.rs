@@ -269,8 +269,9 @@ pub fn run(sweep: &Sweep, options: &SweepOptions) -> Result<RoaSummary, HarnessE
         }
     }
     // Traces of every violation, for the reader to look at (`slung plot`).
-    let mut traced: Vec<&str> = violations.iter().map(|v| v.case.as_str()).collect();
-    traced.dedup();
+    // Once per case: `run_case` runs it on every plant.
+    let traced: std::collections::BTreeSet<&str> =
+        violations.iter().map(|v| v.case.as_str()).collect();
     for id in traced {
         let index: usize = id[1..].parse().unwrap_or(0);
         let case = cases::case(sweep, index).map_err(|m| HarnessError::scenario(&sweep.path, m))?;
