@@ -20,8 +20,9 @@ step, this script
    MuJoCo replaying the reference's inputs at 1 ms (python/mujoco_peer.py, one RK4 step
    per row) against it;
 
-and prints one table: µs per step of each, their ratio (slung's speed-up), and the two
-errors, so the comparison is at equal step and its accuracy is shown beside it.
+and prints one table: µs per step of each, their ratio (slung's speed-up), the two
+errors, and what a user sees of slung end to end (`slung run`'s own wall time as a
+real-time factor, from the same `slung bench`), so the comparison is at equal step and its accuracy is shown beside it.
 The MuJoCo error includes the models' own difference (MuJoCo's payload gap to the
 analytic plant converges to ≈ 1e-9 m on these models: docs/engine-convergence.md).
 
@@ -109,8 +110,10 @@ def slung_us_per_step(slung, scenario):
     out = run([slung, "bench", str(scenario), "--repeat", "20"])
     for line in out.stdout.splitlines() + out.stderr.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) >= 5 and cells[1] == "analytic":
-            return float(cells[4])
+        if len(cells) >= 8 and cells[1] == "analytic":
+            # The loop's µs per step, and `slung run`'s own end-to-end real-time factor
+            # (scenario load, traces written) measured in the same bench.
+            return float(cells[4]), float(cells[7])
     sys.exit(f"slung bench {scenario}: no analytic row in\n{out.stdout}")
 
 
@@ -140,15 +143,17 @@ def main():
             report = json.loads(peer_json.read_text())
             mj_err = max(float(v["max"]["position"]) for v in report["bodies"].values())
             t_mj = mujoco_us_per_step(xml, ref_trace, a.repeat)
-            t_sl = slung_us_per_step(a.slung, scenario)
-            rows.append((name, t_mj, t_sl, mj_err, slung_err))
+            t_sl, run_rt = slung_us_per_step(a.slung, scenario)
+            rows.append((name, t_mj, t_sl, mj_err, slung_err, run_rt))
     print(f"MuJoCo {mujoco.__version__}, RK4 at {STEP * 1e3:g} ms; slung analytic plant, RKMK4 at "
           f"{STEP * 1e3:g} ms; errors: largest position difference of any body from slung at "
           f"{REFERENCE_SUBSTEPS} substeps, over the run\n")
-    print("| model | MuJoCo µs/step | slung µs/step | slung speed-up | MuJoCo error, m | slung error, m |")
-    print("|---|---:|---:|---:|---:|---:|")
-    for name, t_mj, t_sl, e_mj, e_sl in rows:
-        print(f"| {name} | {t_mj:.2f} | {t_sl:.2f} | {t_mj / t_sl:.1f}× | {e_mj:.2e} | {e_sl:.2e} |")
+    print("| model | MuJoCo µs/step | slung µs/step | slung speed-up | MuJoCo error, m | slung error, m "
+          "| slung run, × real time |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for name, t_mj, t_sl, e_mj, e_sl, run_rt in rows:
+        print(f"| {name} | {t_mj:.2f} | {t_sl:.2f} | {t_mj / t_sl:.1f}× | {e_mj:.2e} | {e_sl:.2e} "
+              f"| {run_rt:g} |")
 
 
 if __name__ == "__main__":
