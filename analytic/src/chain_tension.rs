@@ -19,13 +19,23 @@ use slung_geometry::Vec3;
 use slung_models::{VehicleModel, GRAVITY};
 use slung_plant::State;
 
-/// Scratch space for the tension solve.
+/// The tension solve of one model: its constants (1/m of every point mass, the rod
+/// lengths, the constant diagonal) computed once, and the elimination buffers.
 #[derive(Clone, Debug, Default)]
 pub struct TensionSolver {
-    sub: Vec<f64>,
+    /// 1/mᵢ, i = 0 (the vehicle) … n.
+    inv_mass: Vec<f64>,
+    /// lᵢ, i = 1 … n (index i − 1), and 1/lᵢ.
+    length: Vec<f64>,
+    inv_length: Vec<f64>,
+    /// −(1/mᵢ + 1/mᵢ₋₁): row i's diagonal before elimination.
+    diag0: Vec<f64>,
+    /// The Thomas-eliminated diagonal.
     diag: Vec<f64>,
+    /// qᵢ·qᵢ₊₁/mᵢ: row i's super-diagonal, which is also row i+1's sub-diagonal.
     sup: Vec<f64>,
-    rhs: Vec<f64>,
+    /// The right-hand side, then the tensions Tᵢ.
+    tension: Vec<f64>,
 }
 
 impl TensionSolver {
@@ -34,62 +44,85 @@ impl TensionSolver {
         model.cable.iter().all(|l| l.inertia == 0.0)
     }
 
-    /// ẍ of the vehicle and ω̇ᵢ of every link, for `external_force` = −fRe₃ + Δ_x.
+    /// The solver of `model` (already validated: every mass and length positive).
+    pub fn new(model: &VehicleModel) -> Self {
+        let n = model.link_count();
+        let inv_mass: Vec<f64> = std::iter::once(model.quadrotor.mass)
+            .chain(model.cable.iter().map(|l| l.mass))
+            .map(|m| 1.0 / m)
+            .collect();
+        Self {
+            diag0: (0..n).map(|i| -(inv_mass[i] + inv_mass[i + 1])).collect(),
+            inv_mass,
+            length: model.cable.iter().map(|l| l.length).collect(),
+            inv_length: model.cable.iter().map(|l| 1.0 / l.length).collect(),
+            diag: vec![0.0; n],
+            sup: vec![0.0; n],
+            tension: vec![0.0; n],
+        }
+    }
+
+    /// ẍ of the vehicle and ω̇ᵢ of every link at `state`, for `external_force` = −fRe₃ + Δ_x.
     pub fn accelerations(
         &mut self,
-        model: &VehicleModel,
         state: &State,
         external_force: &Vec3,
         link_omega_dot: &mut [Vec3],
     ) -> Vec3 {
-        let n = model.link_count();
-        let m0 = model.quadrotor.mass;
+        let n = self.length.len();
         let e3g = Vec3::new(0.0, 0.0, GRAVITY);
+        let links = &state.links[..n];
         if n == 0 {
-            return e3g + external_force / m0;
+            return e3g + external_force * self.inv_mass[0];
         }
-        for v in [&mut self.sub, &mut self.diag, &mut self.sup, &mut self.rhs] {
-            v.clear();
-            v.resize(n, 0.0);
-        }
-        let mass = |i: usize| if i == 0 { m0 } else { model.cable[i - 1].mass };
+        let (inv_mass, inv_length, diag0) = (
+            &self.inv_mass[..n + 1],
+            &self.inv_length[..n],
+            &self.diag0[..n],
+        );
+        let (diag, sup, t) = (
+            &mut self.diag[..n],
+            &mut self.sup[..n],
+            &mut self.tension[..n],
+        );
+        // Assembly and Thomas forward elimination in one pass (no pivoting needed:
+        // irreducibly diagonally dominant). Row i is rod i+1 in the thesis' numbering,
+        // masses i (above) and i+1 (below); its sub-diagonal is row i−1's super-diagonal
+        // (zero before row 0, so row 0 eliminates nothing).
+        let (mut sup_above, mut diag_above, mut t_above) = (0.0, 1.0, 0.0);
+        let mut forcing = links[0].q.dot(external_force) * inv_mass[0];
         for i in 0..n {
-            // Row i is rod i+1 in the thesis' numbering; masses i (above) and i+1 (below).
-            let q = state.links[i].q;
-            let (m_above, m_below) = (mass(i), mass(i + 1));
-            self.diag[i] = -(1.0 / m_below + 1.0 / m_above);
-            if i + 1 < n {
-                self.sup[i] = q.dot(&state.links[i + 1].q) / m_below;
-            }
-            if i > 0 {
-                self.sub[i] = q.dot(&state.links[i - 1].q) / m_above;
-            }
-            let qd = state.links[i].omega.cross(&q);
-            self.rhs[i] = -model.cable[i].length * qd.norm_squared();
+            let q = links[i].q;
+            let qd = links[i].omega.cross(&q);
+            let w = sup_above / diag_above;
+            let d = diag0[i] - w * sup_above;
+            let r = forcing - self.length[i] * qd.norm_squared() - w * t_above;
+            forcing = 0.0;
+            let s = match links.get(i + 1) {
+                Some(below) => q.dot(&below.q) * inv_mass[i + 1],
+                None => 0.0,
+            };
+            (diag[i], sup[i], t[i]) = (d, s, r);
+            (sup_above, diag_above, t_above) = (s, d, r);
         }
-        self.rhs[0] += state.links[0].q.dot(external_force) / m0;
-        // Thomas algorithm (no pivoting needed: irreducibly diagonally dominant).
-        for i in 1..n {
-            let w = self.sub[i] / self.diag[i - 1];
-            self.diag[i] -= w * self.sup[i - 1];
-            self.rhs[i] -= w * self.rhs[i - 1];
+        // Back-substitution.
+        let mut t_below = 0.0;
+        for i in (0..n).rev() {
+            t[i] = (t[i] - sup[i] * t_below) / diag[i];
+            t_below = t[i];
         }
-        self.rhs[n - 1] /= self.diag[n - 1];
-        for i in (0..n - 1).rev() {
-            self.rhs[i] = (self.rhs[i] - self.sup[i] * self.rhs[i + 1]) / self.diag[i];
-        }
-        let tension = &self.rhs;
-        let x_ddot = e3g + (external_force + state.links[0].q * tension[0]) / m0;
+        // Each mass's acceleration from the two tensions at it (Newton), and
+        // ω̇ᵢ = qᵢ × (ẍᵢ − ẍᵢ₋₁)/lᵢ.
+        let x_ddot = e3g + (external_force + links[0].q * t[0]) * inv_mass[0];
         let mut above = x_ddot;
         for i in 0..n {
-            let q = state.links[i].q;
-            let pull_below = if i + 1 < n {
-                state.links[i + 1].q * tension[i + 1]
-            } else {
-                Vec3::zeros()
+            let q = links[i].q;
+            let pull_below = match links.get(i + 1) {
+                Some(below) => below.q * t[i + 1],
+                None => Vec3::zeros(),
             };
-            let acc = e3g + (pull_below - q * tension[i]) / model.cable[i].mass;
-            link_omega_dot[i] = q.cross(&(acc - above)) / model.cable[i].length;
+            let acc = e3g + (pull_below - q * t[i]) * inv_mass[i + 1];
+            link_omega_dot[i] = q.cross(&(acc - above)) * inv_length[i];
             above = acc;
         }
         x_ddot

@@ -16,6 +16,7 @@ mod lie_rk4;
 mod manifold_plant;
 mod rates;
 mod rkmk4;
+mod small_angle;
 mod sphere;
 pub use lie_rk4::LieRk4;
 mod plant;

@@ -1,33 +1,17 @@
 //! The RKMK4 of [`crate::rkmk4`] on the Ch. 3 state ℝ³ × ℝ³ × SO(3) × ℝ³ × (S² × ℝ³)ⁿ:
-//! R = R₀ exp(û_R), qᵢ = exp(û_qᵢ) qᵢ₀, with the closed-form exponentials and dexp⁻¹ of
-//! `slung_geometry` (this plant's accuracy reference; the assembly uses series instead).
+//! R = R₀ exp(û_R), qᵢ = exp(û_qᵢ) qᵢ₀, with the exponentials and dexp⁻¹ of
+//! `small_angle`: their Taylor series at the small arguments of an RK stage, equal to the
+//! closed forms of `slung_geometry` to an ulp (why: libm's sin, cos and tan were 15 % of a
+//! Ch. 3 step by callgrind, and a fifth of an assembly step).
 
 use std::convert::Infallible;
 
-use slung_geometry::{dexp_inv, exp_s2, exp_so3, Mat3, Vec3};
+use slung_geometry::Vec3;
 use slung_plant::{Input, LinkState, State};
 
-use crate::rkmk4::{LieGroupState, Rkmk4, So3Maps};
+use crate::rkmk4::{LieGroupState, Rkmk4};
+use crate::small_angle::Series;
 use crate::{Rates, VectorField};
-
-/// The closed-form maps of `slung_geometry`: this plant's accuracy reference.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct ClosedForm;
-
-impl So3Maps for ClosedForm {
-    #[inline]
-    fn exp_so3(u: &Vec3) -> Mat3 {
-        exp_so3(u)
-    }
-    #[inline]
-    fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3 {
-        exp_s2(u, q)
-    }
-    #[inline]
-    fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
-        dexp_inv(u, w)
-    }
-}
 
 /// The RKMK4 stepper with its stage buffers (allocated once per plant).
 #[derive(Clone, Debug)]
@@ -88,23 +72,20 @@ impl LieGroupState for State {
     }
 
     fn to_algebra(k: &Rates, scale: f64, out: &mut Rates) {
-        out.correct_by_dexp_inv::<ClosedForm>(k, scale);
+        out.correct_by_dexp_inv::<Series>(k, scale);
     }
 
     fn apply(&self, k: &Rates, scale: f64, out: &mut State) {
-        k.move_body::<ClosedForm>(&self.body, scale, &mut out.body);
-        debug_assert_eq!(out.links.len(), self.links.len());
-        for i in 0..self.links.len() {
-            k.move_link::<ClosedForm>(i, &self.links[i], scale, &mut out.links[i]);
-        }
+        k.move_body::<Series>(&self.body, scale, &mut out.body);
+        k.move_links::<Series>(0, &self.links, scale, &mut out.links);
     }
 
-    fn components(r: &Rates) -> impl Iterator<Item = &Vec3> {
-        r.components()
+    fn parts(r: &Rates) -> impl Iterator<Item = &[Vec3]> {
+        r.parts()
     }
 
-    fn components_mut(r: &mut Rates) -> impl Iterator<Item = &mut Vec3> {
-        r.components_mut()
+    fn parts_mut(r: &mut Rates) -> impl Iterator<Item = &mut [Vec3]> {
+        r.parts_mut()
     }
 
     fn power(r: &Rates) -> f64 {

@@ -44,8 +44,8 @@ impl Rates {
     #[inline]
     pub(crate) fn correct_by_dexp_inv<M: So3Maps>(&mut self, k: &Rates, scale: f64) {
         self.r_generator = M::rotation_rate(&k.r_generator, scale, &self.r_generator);
-        for i in 0..self.q_generator.len() {
-            self.q_generator[i] = M::direction_rate(&k.q_generator[i], scale, &self.q_generator[i]);
+        for (g, kg) in self.q_generator.iter_mut().zip(&k.q_generator) {
+            *g = M::direction_rate(kg, scale, g);
         }
     }
 
@@ -63,37 +63,51 @@ impl Rates {
         out.omega = from.omega + self.omega_dot * scale;
     }
 
-    /// `out` = link `i` (`from`) moved by u = scale·self: exp(û_qᵢ) qᵢ, ωᵢ + u_ωᵢ.
+    /// `out` = the links `from`, the links `first`, `first + 1`, … of these rates, moved
+    /// by u = scale·self: exp(û_qᵢ) qᵢ, ωᵢ + u_ωᵢ.
     #[inline]
-    pub(crate) fn move_link<M: So3Maps>(
+    pub(crate) fn move_links<M: So3Maps>(
         &self,
-        i: usize,
-        from: &LinkState,
+        first: usize,
+        from: &[LinkState],
         scale: f64,
-        out: &mut LinkState,
+        out: &mut [LinkState],
     ) {
-        out.q = M::move_direction(&from.q, &self.q_generator[i], scale);
-        out.omega = from.omega + self.link_omega_dot[i] * scale;
+        let n = from.len();
+        debug_assert_eq!(out.len(), n);
+        let (q_gen, omega_dot) = (
+            &self.q_generator[first..first + n],
+            &self.link_omega_dot[first..first + n],
+        );
+        for (((o, f), g), wd) in out.iter_mut().zip(from).zip(q_gen).zip(omega_dot) {
+            o.q = M::move_direction(&f.q, g, scale);
+            o.omega = f.omega + wd * scale;
+        }
     }
 
-    /// Every vector component, in one fixed order (for the RK4 combination).
-    pub(crate) fn components(&self) -> impl Iterator<Item = &Vec3> {
-        [&self.x_dot, &self.v_dot, &self.r_generator, &self.omega_dot]
-            .into_iter()
-            .chain(&self.q_generator)
-            .chain(&self.link_omega_dot)
-    }
-
-    /// [`components`](Self::components), mutably, in the same order.
-    pub(crate) fn components_mut(&mut self) -> impl Iterator<Item = &mut Vec3> {
+    /// Every vector component, as slices in one fixed order (for the RK4 combination).
+    pub(crate) fn parts(&self) -> impl Iterator<Item = &[Vec3]> {
         [
-            &mut self.x_dot,
-            &mut self.v_dot,
-            &mut self.r_generator,
-            &mut self.omega_dot,
+            std::slice::from_ref(&self.x_dot),
+            std::slice::from_ref(&self.v_dot),
+            std::slice::from_ref(&self.r_generator),
+            std::slice::from_ref(&self.omega_dot),
+            &self.q_generator,
+            &self.link_omega_dot,
         ]
         .into_iter()
-        .chain(&mut self.q_generator)
-        .chain(&mut self.link_omega_dot)
+    }
+
+    /// [`parts`](Self::parts), mutably, in the same order.
+    pub(crate) fn parts_mut(&mut self) -> impl Iterator<Item = &mut [Vec3]> {
+        [
+            std::slice::from_mut(&mut self.x_dot),
+            std::slice::from_mut(&mut self.v_dot),
+            std::slice::from_mut(&mut self.r_generator),
+            std::slice::from_mut(&mut self.omega_dot),
+            &mut self.q_generator,
+            &mut self.link_omega_dot,
+        ]
+        .into_iter()
     }
 }

@@ -19,8 +19,8 @@
 //!
 //! [`LieGroupState`] is what a state space supplies: its rates, how they move a state
 //! (its own exponential maps), the dexp⁻¹ correction and the rate evaluation; [`Rkmk4`]
-//! is the rest, for all of them. [`So3Maps`] is the choice of exponentials: the closed
-//! forms of `slung_geometry` (Ch. 2–3) or their series (the assembly); the moves of one
+//! is the rest, for all of them. [`So3Maps`] is the choice of exponentials (both plants use
+//! the series of `small_angle`, exact to round-off at a stage's small angles); the moves of one
 //! rotation and one link direction are written once on it.
 
 use std::fmt::Debug;
@@ -94,10 +94,11 @@ pub(crate) trait LieGroupState: Clone {
     /// (every component but the time).
     fn apply(&self, k: &Self::Rates, scale: f64, out: &mut Self);
 
-    /// Every vector component of the rates but the power, in one fixed order; the two
+    /// Every vector component of the rates but the power, as a few slices in one fixed
+    /// order (slices, so that the RK4 combination is a plain loop per slice); the two
     /// lists must agree.
-    fn components(r: &Self::Rates) -> impl Iterator<Item = &Vec3>;
-    fn components_mut(r: &mut Self::Rates) -> impl Iterator<Item = &mut Vec3>;
+    fn parts(r: &Self::Rates) -> impl Iterator<Item = &[Vec3]>;
+    fn parts_mut(r: &mut Self::Rates) -> impl Iterator<Item = &mut [Vec3]>;
 
     /// The power of the inputs and disturbances, W.
     fn power(r: &Self::Rates) -> f64;
@@ -155,12 +156,14 @@ impl<S: LieGroupState> Rkmk4<S> {
         let (k0, rest) = self.k.split_at_mut(1);
         let k0 = &mut k0[0];
         let (k1, k2, k3) = (&rest[0], &rest[1], &rest[2]);
-        for (((a, b), c), d) in S::components_mut(k0)
-            .zip(S::components(k1))
-            .zip(S::components(k2))
-            .zip(S::components(k3))
+        for (((a, b), c), d) in S::parts_mut(k0)
+            .zip(S::parts(k1))
+            .zip(S::parts(k2))
+            .zip(S::parts(k3))
         {
-            *a = (*a + (*b + *c) * 2.0 + *d) / 6.0;
+            for (((a, b), c), d) in a.iter_mut().zip(b).zip(c).zip(d) {
+                *a = (*a + (*b + *c) * 2.0 + *d) / 6.0;
+            }
         }
         let (p0, p1, p2, p3) = (S::power(k0), S::power(k1), S::power(k2), S::power(k3));
         let work = h * (p0 + 2.0 * (p1 + p2) + p3) / 6.0;

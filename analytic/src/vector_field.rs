@@ -42,7 +42,7 @@ impl VectorField {
         Self {
             coeffs: MassCoefficients::new(&model),
             chain: ChainSolver::new(model.link_count()),
-            tension: TensionSolver::applies(&model).then(TensionSolver::default),
+            tension: TensionSolver::applies(&model).then(|| TensionSolver::new(&model)),
             model,
             j,
             j_inv,
@@ -64,21 +64,27 @@ impl VectorField {
     /// ẍ and ω̇ᵢ at `state` under `input` (the translational part of EL2 / Prop. 3.1).
     pub fn accelerations(&mut self, state: &State, input: &Input) -> Accelerations {
         let mut wd = vec![Vec3::zeros(); self.model.link_count()];
-        let x_ddot = self.translational(state, input, &mut wd);
+        let external = self.external_force(state, input);
+        let x_ddot = self.translational(state, external, &mut wd);
         Accelerations {
             x_ddot,
             link_omega_dot: wd,
         }
     }
 
-    fn translational(&mut self, state: &State, input: &Input, wd: &mut [Vec3]) -> Vec3 {
-        // −f R e₃ + W_x θ_x (EL2; −fRe₃ + Δ_x in Prop. 3.1).
-        let external = -state.body.r.column(2) * input.f + self.disturbance.force(state);
+    /// −f R e₃ + W_x θ_x (EL2; −fRe₃ + Δ_x in Prop. 3.1).
+    fn external_force(&self, state: &State, input: &Input) -> Vec3 {
+        -state.body.r.column(2) * input.f + self.disturbance.force(state)
+    }
+
+    /// ẍ for the external force `external` (see [`Self::external_force`]), with the
+    /// link accelerations ω̇ᵢ into `wd`.
+    fn translational(&mut self, state: &State, external: Vec3, wd: &mut [Vec3]) -> Vec3 {
         match self.solver {
             Solver::Recursive if self.tension.is_some() => {
                 // Point masses on massless rods: the stable O(n) tension solve.
                 let t = self.tension.as_mut().expect("checked");
-                t.accelerations(&self.model, state, &external, wd)
+                t.accelerations(state, &external, wd)
             }
             Solver::Recursive => {
                 let xdd = self.chain.accelerations(&self.model, state, &external, wd);
@@ -104,7 +110,8 @@ impl VectorField {
     /// Writes the rates of every state component at `state` into `out`.
     pub fn evaluate(&mut self, state: &State, input: &Input, out: &mut Rates) {
         let b = &state.body;
-        let x_ddot = self.translational(state, input, &mut out.link_omega_dot);
+        let force = self.external_force(state, input);
+        let x_ddot = self.translational(state, force, &mut out.link_omega_dot);
         // EL4: J Ω̇ + Ω × JΩ = M + W_R θ_R.
         let moment = input.moment + self.disturbance.moment(state);
         let omega_dot = self.j_inv * (moment - b.omega.cross(&(self.j * b.omega)));
@@ -116,7 +123,6 @@ impl VectorField {
             // Tangential part of ωᵢ: the generator of q̇ᵢ = ωᵢ × qᵢ.
             *g = l.omega - l.q * l.q.dot(&l.omega);
         }
-        let force = -b.r.column(2) * input.f + self.disturbance.force(state);
         out.power = force.dot(&b.v) + moment.dot(&b.omega);
     }
 }

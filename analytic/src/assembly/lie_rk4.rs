@@ -1,16 +1,15 @@
 //! The RKMK4 of [`crate::rkmk4`] on the assembly state SO(3) × ℝ³ × SO(3)ⁿ × (S²)^{Σnᵢ}
 //! (with the velocities in ℝ³): R₀ = R₀⁰ exp(û₀) and Rᵢ = Rᵢ⁰ exp(ûᵢ) are both
 //! body-trivialised, q_ij = exp(û_ij) q_ij⁰. The exponentials and dexp⁻¹ are the series of
-//! `small_angle` (why: libm's sin, cos and tan were a fifth of an assembly step), and an
-//! evaluation can fail (a singular payload system).
+//! `small_angle`, as for Ch. 3, and an evaluation can fail (a singular payload system).
 
 use slung_geometry::Vec3;
 use slung_plant::{AssemblyState, Input, LinkState, PlantError};
 
 use super::accelerations::AssemblyField;
 use super::prepared::Flat;
-use super::small_angle::Series;
 use crate::rkmk4::{LieGroupState, Rkmk4, So3Maps};
+use crate::small_angle::Series;
 use crate::Rates;
 
 /// The rates of every state component, as the Lie-algebra generators that move it: the
@@ -119,25 +118,21 @@ impl LieGroupState for AssemblyState {
         {
             oc.r = Series::move_rotation(&bc.r, &k.vehicle_r_generator[i], scale);
             oc.omega = bc.omega + k.vehicle_omega_dot[i] * scale;
-            for (bl, ol) in bc.links.iter().zip(oc.links.iter_mut()) {
-                tree.move_link::<Series>(g, bl, scale, ol);
-                g += 1;
-            }
+            tree.move_links::<Series>(g, &bc.links, scale, &mut oc.links);
+            g += bc.links.len();
         }
     }
 
-    fn components(r: &AssemblyRates) -> impl Iterator<Item = &Vec3> {
+    fn parts(r: &AssemblyRates) -> impl Iterator<Item = &[Vec3]> {
         r.payload_and_links
-            .components()
-            .chain(&r.vehicle_r_generator)
-            .chain(&r.vehicle_omega_dot)
+            .parts()
+            .chain([&r.vehicle_r_generator[..], &r.vehicle_omega_dot[..]])
     }
 
-    fn components_mut(r: &mut AssemblyRates) -> impl Iterator<Item = &mut Vec3> {
+    fn parts_mut(r: &mut AssemblyRates) -> impl Iterator<Item = &mut [Vec3]> {
         r.payload_and_links
-            .components_mut()
-            .chain(&mut r.vehicle_r_generator)
-            .chain(&mut r.vehicle_omega_dot)
+            .parts_mut()
+            .chain([&mut r.vehicle_r_generator[..], &mut r.vehicle_omega_dot[..]])
     }
 
     fn power(r: &AssemblyRates) -> f64 {

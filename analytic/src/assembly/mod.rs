@@ -23,7 +23,6 @@ mod energy;
 mod lie_rk4;
 mod plant;
 mod prepared;
-mod small_angle;
 mod structured;
 
 pub use accelerations::{

@@ -1,18 +1,20 @@
 //! The so(3) and S² maps of the integrator, evaluated by their Taylor series when the
 //! argument is small — as it always is in an RK stage (θ = c h ‖ω‖, ~1e-2 at 1 ms) —
 //! and by `slung_geometry` otherwise. Why: sin, cos and tan of libm were a fifth of the
-//! cost of an assembly step (perf, 4 × 5 box); the series are a few FMAs.
+//! cost of an assembly step (perf, 4 × 5 box) and 15 % of a Ch. 3 five-link step
+//! (callgrind); the series are a few FMAs. Both analytic plants use them.
 //!
 //! Below θ² = 1e-2 the series are truncated after the θ¹⁰ term, so the first omitted term
 //! is below θ¹²/4.8e8 ≈ 2e-21 for cos, and θ¹⁰·5.3e-10 ≈ 5e-20 for the dexp⁻¹
-//! coefficient: far below one ulp of the coefficients. The unit tests compare with the
-//! closed forms of `slung_geometry`.
+//! coefficient; below θ² = 1e-4 (the usual case) after the θ⁶ term, first omitted term
+//! < 2.5e-21 and < 1e-18: far below one ulp of the coefficients either way. The unit
+//! tests compare with the closed forms of `slung_geometry`.
 
 use slung_geometry::{dexp_inv, exp_s2, exp_so3, hat, Mat3, Vec3};
 
 use crate::rkmk4::So3Maps;
 
-/// The maps of the assembly's integrator: these series below [`SERIES_LIMIT`], the closed
+/// The maps of the analytic plants' integrator: these series below [`SERIES_LIMIT`], the closed
 /// forms above it.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Series;
@@ -35,10 +37,21 @@ impl So3Maps for Series {
 /// θ² below which the series are used.
 const SERIES_LIMIT: f64 = 1e-2;
 
+/// θ² below which the series are cut after the θ⁶ term instead of θ¹⁰: the first omitted
+/// term is then below θ⁸/40320 < 2.5e-21 (θ² < 1e-4), as far below an ulp as the longer
+/// series' (it is the usual case: θ = c h ‖ω‖ ≈ 1e-3 at 1 ms and 1 rad/s).
+const SHORT_SERIES_LIMIT: f64 = 1e-4;
+
 /// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 < SERIES_LIMIT, Horner form (the
 /// coefficients are folded at compile time, so no division is left).
 #[inline]
 fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
+    if t2 < SHORT_SERIES_LIMIT {
+        let a = 1.0 + t2 * (-1.0 / 2.0 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0)));
+        let b = 1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0)));
+        let c = 1.0 / 2.0 + t2 * (-1.0 / 24.0 + t2 * (1.0 / 720.0 + t2 * (-1.0 / 40320.0)));
+        return (a, b, c);
+    }
     let a = 1.0
         + t2 * (-1.0 / 2.0
             + t2 * (1.0 / 24.0
@@ -85,8 +98,13 @@ pub(crate) fn dexp_inv_small(u: &Vec3, w: &Vec3) -> Vec3 {
         return dexp_inv(u, w);
     }
     // (1 − (θ/2)cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + θ⁸/47900160 + …
-    let c = 1.0 / 12.0
-        + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
+    let c = if t2 < SHORT_SERIES_LIMIT {
+        // First omitted term θ⁶/1209600 < 1e-18, relative 1e-17.
+        1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0))
+    } else {
+        1.0 / 12.0
+            + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
+    };
     let uw = u.cross(w);
     w - uw * 0.5 + u.cross(&uw) * c
 }
