@@ -2,8 +2,8 @@
 //! inertia zero) by the rod tensions: a symmetric, irreducibly diagonally dominant
 //! tridiagonal system, solved by the Thomas algorithm, which is backward stable for such
 //! matrices. Every acceleration then follows locally from the two tensions at its mass, so
-//! no error is carried along the chain — unlike the articulated recursion
-//! (`chain_recursive.rs`), whose forward pass amplifies round-off on long chains.
+//! no error is carried along the chain (the articulated recursion this replaced amplified
+//! round-off along long bent chains, docs/derivation-ch3.md §5b).
 //!
 //! Rod i (length lᵢ, direction qᵢ) pulls mass i toward mass i−1 with tension Tᵢ (mass 0
 //! is the vehicle, m₀ = m). Newton: m₀ẍ₀ = m₀ g e₃ + F_ext + T₁q₁ and

@@ -9,7 +9,7 @@
 
 pub mod assembly;
 mod chain_dense;
-mod chain_recursive;
+mod chain_joint_force;
 mod chain_tension;
 mod energy;
 mod lie_rk4;
@@ -23,10 +23,9 @@ mod plant;
 mod vector_field;
 
 pub use chain_dense::accelerations_dense;
-pub use chain_recursive::ChainSolver;
 pub use chain_tension::TensionSolver;
 pub use energy::{input_power, mechanical_energy};
 pub use plant::{AnalyticOptions, AnalyticPlant, Solver};
 pub use rates::Rates;
 pub use slung_models::MassCoefficients;
-pub use vector_field::{Accelerations, VectorField, RECURSION_RESIDUAL_LIMIT};
+pub use vector_field::{Accelerations, VectorField};

@@ -14,7 +14,9 @@ use crate::{mechanical_energy, VectorField};
 /// How the coupled translational equations are solved at each evaluation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Solver {
-    /// The O(n) articulated recursion along the chain (default).
+    /// The O(n) solve along the chain (default; `recursive` in scenario files, after
+    /// the articulated recursion it once was): the tension solve for point masses on
+    /// massless rods, the joint-force solve for links with inertia.
     #[default]
     Recursive,
     /// The thesis' ELwm matrix, dense LU, O(n³): the reference form.

@@ -6,11 +6,8 @@ use slung_geometry::Vec3;
 use slung_models::VehicleModel;
 use slung_plant::{Disturbance, Input, State};
 
-use crate::{accelerations_dense, ChainSolver, MassCoefficients, Rates, Solver, TensionSolver};
-
-/// Largest relative Newton–Euler residual accepted from the O(n) recursion before the
-/// evaluation is redone with the dense solve (see `ChainSolver::last_residual`).
-pub const RECURSION_RESIDUAL_LIMIT: f64 = 1e-10;
+use crate::chain_joint_force::{ChainEnd, JointForceSolver};
+use crate::{accelerations_dense, MassCoefficients, Rates, Solver, TensionSolver};
 
 /// Accelerations of one evaluation: ẍ of the vehicle and ω̇ᵢ of every link.
 #[derive(Clone, Debug)]
@@ -30,8 +27,16 @@ pub struct VectorField {
     j_inv: Matrix3<f64>,
     disturbance: Disturbance,
     solver: Solver,
-    chain: ChainSolver,
-    tension: Option<TensionSolver>,
+    linear: LinearSolve,
+}
+
+/// The O(n) solve of the model's chain.
+#[derive(Clone, Debug)]
+enum LinearSolve {
+    /// Point masses on massless rods: the tension solve (`chain_tension.rs`).
+    Tension(TensionSolver),
+    /// Links with inertia: the joint-force solve (`chain_joint_force.rs`).
+    JointForce(Box<JointForceSolver>),
 }
 
 impl VectorField {
@@ -41,8 +46,20 @@ impl VectorField {
         let j_inv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
         Self {
             coeffs: MassCoefficients::new(&model),
-            chain: ChainSolver::new(model.link_count()),
-            tension: TensionSolver::applies(&model).then(|| TensionSolver::new(&model)),
+            linear: if TensionSolver::applies(&model) {
+                LinearSolve::Tension(TensionSolver::new(&model))
+            } else {
+                let links: Vec<_> = model
+                    .cable
+                    .iter()
+                    .map(|l| (l.mass, l.length, l.inertia))
+                    .collect();
+                LinearSolve::JointForce(Box::new(JointForceSolver::new(
+                    model.quadrotor.mass,
+                    &links,
+                    ChainEnd::Free,
+                )))
+            },
             model,
             j,
             j_inv,
@@ -80,26 +97,19 @@ impl VectorField {
     /// ẍ for the external force `external` (see [`Self::external_force`]), with the
     /// link accelerations ω̇ᵢ into `wd`.
     fn translational(&mut self, state: &State, external: Vec3, wd: &mut [Vec3]) -> Vec3 {
-        match self.solver {
-            Solver::Recursive if self.tension.is_some() => {
-                // Point masses on massless rods: the stable O(n) tension solve.
-                let t = self.tension.as_mut().expect("checked");
-                t.accelerations(state, &external, wd)
-            }
-            Solver::Recursive => {
-                let xdd = self.chain.accelerations(&self.model, state, &external, wd);
-                // A solve that does not satisfy its own Newton–Euler equations (round-off
-                // grown along a long, strongly bent chain) is redone densely.
-                let r = self.chain.last_residual();
-                if r.is_finite() && r <= RECURSION_RESIDUAL_LIMIT {
-                    xdd
-                } else {
-                    let (xdd, w) = accelerations_dense(&self.model, &self.coeffs, state, &external);
-                    wd.copy_from_slice(&w);
-                    xdd
+        match (self.solver, &mut self.linear) {
+            (Solver::Recursive, LinearSolve::Tension(t)) => t.accelerations(state, &external, wd),
+            (Solver::Recursive, LinearSolve::JointForce(k)) => {
+                match k.solve(&state.links, &external) {
+                    Ok(()) => k.accelerations(&state.links, &Vec3::zeros(), wd),
+                    // Singular only at a non-finite state: let the plant report the divergence.
+                    Err(_) => {
+                        wd.fill(Vec3::repeat(f64::NAN));
+                        Vec3::repeat(f64::NAN)
+                    }
                 }
             }
-            Solver::Dense => {
+            (Solver::Dense, _) => {
                 let (xdd, w) = accelerations_dense(&self.model, &self.coeffs, state, &external);
                 wd.copy_from_slice(&w);
                 xdd

@@ -39,7 +39,7 @@
 //! model's own RK4 error (its rod-length drift is of the same size, 1e-9 m at 0.0625 ms).
 //! Asserted: every observed order ≥ 3.5; the finest gap < 5e-9 m (measured 2.8e-9, i.e.
 //! C ≈ 1.8e8 m/s⁴); the extrapolated difference below a tenth of the finest gap. The
-//! same with link inertia j = 1e-5 kg m² (the plant's dense solve): 2.5e-9 m, orders 4.00.
+//! same with link inertia j = 1e-5 kg m² (the plant's structured solve, joint-force cables): 2.5e-9 m, orders 4.00.
 
 mod assembly_common;
 
@@ -385,6 +385,7 @@ fn cartesian_model_agrees_with_the_plant_point_masses() {
 
 #[test]
 fn cartesian_model_agrees_with_the_plant_with_link_inertia() {
-    // Exercises the dense solve (links with inertia), at a value large enough to matter.
+    // Exercises the joint-force cables of the structured solve (links with inertia), at a
+    // value large enough to matter.
     study("asymmetric, j = 1e-5 kg m²", &asymmetric(1e-5), 5e-9);
 }

@@ -53,8 +53,8 @@ fn the_plant_reports_its_name_and_solve() {
     )
     .unwrap();
     assert!(
-        !p.uses_structured_solve(),
-        "links with inertia need the dense solve"
+        p.uses_structured_solve(),
+        "links with inertia take the structured solve too (joint-force cables)"
     );
 }
 
@@ -203,19 +203,20 @@ fn options_and_disturbances_are_checked() {
     assert!(
         AssemblyAnalyticPlant::new(m.clone(), s.clone(), d, AssemblyOptions::default()).is_err()
     );
-    // The tension solve cannot carry link inertia.
+    // The structured solve carries link inertia (joint-force cables).
     let mi = thesis_box(5, 0.01, 0.15, 1e-7);
-    let e = AssemblyAnalyticPlant::new(
+    let si = AssemblyState::hanging(&mi, Vec3::zeros());
+    assert!(AssemblyAnalyticPlant::new(
         mi,
-        s,
+        si,
         AssemblyDisturbance::default(),
         AssemblyOptions {
             substeps: 1,
             solver: AssemblySolver::Structured,
         },
     )
-    .unwrap_err();
-    assert!(matches!(e, PlantError::Unsupported(_)), "{e}");
+    .is_ok());
+    let _ = s;
 }
 
 #[test]

@@ -13,6 +13,9 @@
 //!   ‖q̇‖² term of P_ij), solved by LU, and converted by ω̇ = q × q̈.
 //! * `printed_n_is_singular_for_two_or_more_links`: the smallest singular value of the
 //!   printed N relative to its largest, per cable length.
+//! * `structured_equals_dense_with_link_inertia`: the same with link inertia on some
+//!   cables (j = m l²·10^(−3…0)), which the structured solve takes through the banded
+//!   KKT solve of `chain_kkt.rs`.
 //! * `link_inertia_is_a_smooth_perturbation_of_the_point_mass_model`: the dense solve
 //!   with link inertia j tends linearly to the point-mass solve as j → 0 (relative gap
 //!   4.8e-6, 4.8e-5, 4.8e-4 at j = 1e-9, 1e-8, 1e-7 kg m² on the box, ≈ j/(m l²)).
@@ -169,6 +172,89 @@ fn structured_equals_dense_worst_case_is_round_off() {
     }
     eprintln!("structured vs dense, 300 random assemblies: worst relative gap {worst:.3e}");
     assert!(worst < 1e-12, "worst relative gap {worst:.3e}");
+}
+
+/// `model` with link inertia on some cables: cable i keeps point masses when
+/// (seed + i) % 3 = 0, otherwise link j gets j_ij = m l² · 10^(−6 … 0), random.
+fn with_link_inertia(mut model: PayloadAssembly, seed: usize) -> PayloadAssembly {
+    for (i, c) in model.carriers.iter_mut().enumerate() {
+        if (seed + i).is_multiple_of(3) {
+            continue;
+        }
+        for (k, l) in c.cable.iter_mut().enumerate() {
+            let e = -3.0 + 3.0 * wobble(seed * 131 + i * 17 + k);
+            l.inertia = l.mass * l.length * l.length * 10f64.powf(e);
+        }
+    }
+    model
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn structured_equals_dense_with_link_inertia(
+        seed in 0usize..1_000_000,
+        links in prop::collection::vec(1usize..=6, 1..=4),
+    ) {
+        // Cables with inertia take the joint-force solve (chain_kkt.rs) inside the
+        // structured solve; the dense solve carries the inertia in its mass matrix.
+        let (model, state, inputs, d) = random_case(seed, links.len(), &links);
+        let model = with_link_inertia(model, seed);
+        let a = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Structured).unwrap();
+        let b = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Dense).unwrap();
+        let gap = relative_gap(&a, &b);
+        prop_assert!(gap < 1e-10, "relative gap {gap:.3e}");
+    }
+}
+
+#[test]
+fn structured_equals_dense_with_link_inertia_worst_case_is_round_off() {
+    let mut worst: f64 = 0.0;
+    for seed in 0..300 {
+        let links: Vec<usize> = (0..1 + seed % 4).map(|i| 1 + (seed + 3 * i) % 6).collect();
+        let (model, state, inputs, d) = random_case(seed, links.len(), &links);
+        let model = with_link_inertia(model, seed);
+        let a =
+            assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Structured)
+                .unwrap();
+        let b = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Dense)
+            .unwrap();
+        worst = worst.max(relative_gap(&a, &b));
+    }
+    eprintln!("structured (joint-force cables) vs dense, 300 random assemblies with link inertia: worst relative gap {worst:.3e}");
+    assert!(worst < 1e-12, "worst relative gap {worst:.3e}");
+}
+
+#[test]
+fn structured_equals_dense_on_long_bent_cables() {
+    // Two vehicles on cables of 100 light links each (Σnᵢ = 200), bent by up to ±0.9 rad
+    // with large rates: where round-off carried along a chain would show. Point masses
+    // (tension solves) and link inertia (joint-force solves).
+    for inertia in [0.0, 1e-6, 1e-3] {
+        let (mut model, mut state, inputs, d) = random_case(7, 2, &[100, 100]);
+        for c in &mut model.carriers {
+            for l in &mut c.cable {
+                (l.mass, l.length, l.inertia, l.center_of_mass) = (0.005, 0.05, inertia, 0.05);
+            }
+        }
+        for (i, c) in state.carriers.iter_mut().enumerate() {
+            for (k, l) in c.links.iter_mut().enumerate() {
+                let a = 0.9 * ((k as f64) * 0.7 + i as f64).sin();
+                l.q = Vec3::new(a.sin(), 0.5 * a.cos(), a.cos()).normalize();
+                l.omega = project_tangent(&l.q, &Vec3::new(5.0 * (k as f64).sin(), -4.0, 3.0));
+            }
+        }
+        let a =
+            assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Structured)
+                .unwrap();
+        let b = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Dense)
+            .unwrap();
+        let gap = relative_gap(&a, &b);
+        eprintln!(
+            "2 × 100 bent links, j = {inertia:e}: structured vs dense relative gap {gap:.3e}"
+        );
+        assert!(gap < 1e-10, "j = {inertia:e}: relative gap {gap:.3e}");
+    }
 }
 
 /// How to read the printed Prop. 4.1.

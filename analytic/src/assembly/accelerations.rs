@@ -12,14 +12,14 @@ use super::structured::Structured;
 /// Which solve of the Ch. 4 equations to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum AssemblySolver {
-    /// The O(Σnᵢ) tension solve when every link inertia is 0 (the thesis model), the
-    /// dense solve otherwise (default).
+    /// The structured O(Σnᵢ) solve (default; the same as `Structured`, kept as the
+    /// scenario files' default name).
     #[default]
     Auto,
-    /// The O(Σnᵢ) tension solve; refused for links with inertia.
+    /// The O(Σnᵢ) solve: per cable the tension solve (point masses, the thesis model) or
+    /// the joint-force solve (links with inertia), then one 6×6 payload solve.
     Structured,
-    /// The dense solve in minimal generalised speeds, O((6 + 2Σnᵢ)³): the reference, and
-    /// the form that carries link inertia.
+    /// The dense solve in minimal generalised speeds, O((6 + 2Σnᵢ)³): the reference.
     Dense,
 }
 
@@ -127,16 +127,8 @@ impl AssemblyField {
         let prepared = Prepared::new(model)?;
         prepared.check_disturbance(&disturbance)?;
         let structured = match solver {
-            AssemblySolver::Auto => prepared.point_masses,
+            AssemblySolver::Auto | AssemblySolver::Structured => true,
             AssemblySolver::Dense => false,
-            AssemblySolver::Structured if prepared.point_masses => true,
-            AssemblySolver::Structured => {
-                return Err(PlantError::Unsupported(
-                    "the structured (tension) solve needs every link inertia to be 0; use the \
-                     dense or auto solver for links with inertia"
-                        .into(),
-                ))
-            }
         };
         let solve = if structured {
             Solve::Structured(Box::new(Structured::new(&prepared)))

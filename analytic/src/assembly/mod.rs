@@ -6,14 +6,15 @@
 //! the printed EOMM1–EOMM4, which have typos); `docs/derivation-ch4.md` has the
 //! derivation and every difference from the print. Two solves of the same equations:
 //!
-//! * `structured`: the thesis' point-mass cables (every link inertia 0). Per cable the
-//!   rod tensions solve a tridiagonal system whose right-hand side is affine in the
-//!   acceleration of the attachment point, so each cable acts on the payload as a
-//!   rank-one effective mass plus a force; a 6×6 solve for the payload (the Schur
-//!   complement of all tensions) closes it. O(Σnᵢ).
+//! * `structured`: per cable the rod tensions (point masses, the thesis' model) or the
+//!   joint forces (links with the inertia `CableLink::inertia` that an engine needs,
+//!   `chain_joint_force.rs`) solve a (block-)tridiagonal system whose right-hand side is
+//!   affine in the acceleration of the attachment point, so each cable acts on the
+//!   payload as an effective mass plus a force; a 6×6 solve for the payload (the Schur
+//!   complement of all joint forces) closes it. O(Σnᵢ).
 //! * `dense`: the Lagrange–d'Alembert equations in minimal generalised speeds
-//!   (ẋ₀, Ω₀ and two tangent components of every ω_ij), a dense SPD mass matrix, which
-//!   also carries the link inertia `CableLink::inertia` that an engine needs.
+//!   (ẋ₀, Ω₀ and two tangent components of every ω_ij), a dense SPD mass matrix: the
+//!   reference.
 //!
 //! [`AssemblyAnalyticPlant`] integrates either with the Lie-group RK4 of `lie_rk4`.
 

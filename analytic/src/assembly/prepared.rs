@@ -6,7 +6,7 @@ use slung_models::PayloadAssembly;
 use slung_plant::{AssemblyDisturbance, AssemblyState, Input, PlantError};
 
 /// The model with its constant data: link offsets into the flat link arrays, the inverse
-/// vehicle inertias, and whether every link is a point mass (thesis Ch. 4).
+/// vehicle inertias, the per-link masses and lengths.
 #[derive(Clone, Debug)]
 pub(crate) struct Prepared {
     pub model: PayloadAssembly,
@@ -14,8 +14,6 @@ pub(crate) struct Prepared {
     pub offsets: Vec<usize>,
     /// Jᵢ⁻¹, vehicle body frame.
     pub vehicle_inertia_inv: Vec<Mat3>,
-    /// True when every `CableLink::inertia` is 0, the thesis model.
-    pub point_masses: bool,
     /// Per link (flat): 1/m of the point above the link (the vehicle for j = 1), 1/kg.
     pub inv_mass_above: Vec<f64>,
     /// Per link (flat): l_ij, m.
@@ -46,10 +44,6 @@ impl Prepared {
             })?;
             vehicle_inertia_inv.push(inv);
         }
-        let point_masses = model
-            .carriers
-            .iter()
-            .all(|c| c.cable.iter().all(|l| l.inertia == 0.0));
         let mut inv_mass_above = Vec::with_capacity(acc);
         let mut length = Vec::with_capacity(acc);
         for c in &model.carriers {
@@ -65,7 +59,6 @@ impl Prepared {
             model,
             offsets,
             vehicle_inertia_inv,
-            point_masses,
             inv_mass_above,
             length,
             inv_length,

@@ -1,5 +1,7 @@
-//! The O(Σnᵢ) solve of the Ch. 4 equations for the thesis' point-mass cables (every link
-//! inertia 0). docs/derivation-ch4.md §5.
+//! The O(Σnᵢ) solve of the Ch. 4 equations: the thesis' point-mass cables (every link
+//! inertia 0) as below; a cable whose links have inertia by the joint-force solve of
+//! `chain_joint_force.rs`, which adds a full 3×3 effective mass at its attachment
+//! instead of the rank-one one. docs/derivation-ch4.md §5.
 //!
 //! Cable i is a chain of point masses on massless rods: the vehicle (mass mᵢ, applied
 //! force Fᵢ = −fᵢRᵢe₃ + Δ_xi), the link masses m_i1 … m_i,nᵢ−1, and the last link's mass
@@ -30,6 +32,7 @@ use slung_models::GRAVITY;
 use slung_plant::AssemblyState;
 
 use super::prepared::{Flat, Prepared};
+use crate::chain_joint_force::{ChainEnd, JointForceSolver};
 
 /// Scratch of the structured solve, flat over all links (allocated once).
 #[derive(Clone, Debug, Default)]
@@ -48,6 +51,9 @@ pub(crate) struct Structured {
     rigid_mass: f64,
     rigid_moment: Vec3,
     rigid_inertia: Matrix3<f64>,
+    /// Per vehicle: the joint-force solve of its cable when a link has inertia
+    /// (`chain_joint_force.rs`), None for a cable of point masses (the tension solve here).
+    inertial: Vec<Option<JointForceSolver>>,
 }
 
 impl Structured {
@@ -71,6 +77,21 @@ impl Structured {
                     .iter()
                     .map(|c| hat(&c.attachment) * hat(&c.attachment) * last_mass(c))
                     .sum::<Matrix3<f64>>(),
+            inertial: p
+                .model
+                .carriers
+                .iter()
+                .map(|c| {
+                    c.cable.iter().any(|l| l.inertia != 0.0).then(|| {
+                        let links: Vec<_> = c
+                            .cable
+                            .iter()
+                            .map(|l| (l.mass, l.length, l.inertia))
+                            .collect();
+                        JointForceSolver::new(c.quadrotor.mass, &links, ChainEnd::Attached)
+                    })
+                })
+                .collect(),
         }
     }
 
@@ -111,6 +132,31 @@ impl Structured {
             let off = p.offsets[i];
             let n = carrier.cable.len();
             let links = &state.carriers[i].links;
+            let rho = carrier.attachment;
+            if let Some(joints) = &mut self.inertial[i] {
+                // A cable with link inertia: f = σ − M äᵢ (chain_joint_force.rs), in the body
+                // frame with äᵢ = Z[a; Ω̇₀] + Ω₀×(Ω₀×ρᵢ), Z = [I −ρ̂ᵢ]: the wrench
+                // Zᵀ(σ − M äᵢ) adds ZᵀMZ to the left and Zᵀ(σ − M Ω₀×(Ω₀×ρᵢ)) to the right.
+                if joints.solve(links, &force[i]).is_err() {
+                    return false;
+                }
+                let (sigma, m) = joints.payload_force();
+                let m_b = r0.transpose() * m * r0;
+                let f_b = r0.transpose() * sigma - m_b * w0.cross(&w0.cross(&rho));
+                let rho_hat = hat(&rho);
+                let m_rho = m_b * rho_hat;
+                let mut block = lhs.fixed_view_mut::<3, 3>(0, 0);
+                block += m_b;
+                let mut block = lhs.fixed_view_mut::<3, 3>(0, 3);
+                block -= m_rho;
+                let mut block = lhs.fixed_view_mut::<3, 3>(3, 0);
+                block += rho_hat * m_b;
+                let mut block = lhs.fixed_view_mut::<3, 3>(3, 3);
+                block -= rho_hat * m_rho;
+                lin += f_b;
+                ang += rho.cross(&f_b);
+                continue;
+            }
             let inv_above = &p.inv_mass_above[off..off + n];
             let length = &p.length[off..off + n];
             let diag = &mut self.diag[off..off + n];
@@ -160,7 +206,6 @@ impl Structured {
             // −κᵢ zᵢ zᵢᵀ[a; Ω̇₀] + σᵢ zᵢ, zᵢ = [q; ρᵢ × q] (the Plücker coordinates of the
             // link's line), σᵢ = −u_n − κᵢ q·(Ω₀×(Ω₀×ρᵢ)): a rank-one update.
             let q_body = r0.transpose() * links[n - 1].q;
-            let rho = carrier.attachment;
             let moment_arm = rho.cross(&q_body);
             let kappa = -w[n - 1];
             let sigma = -u[n - 1] - kappa * q_body.dot(&w0.cross(&w0.cross(&rho)));
@@ -193,6 +238,10 @@ impl Structured {
             let links = &state.carriers[i].links;
             let rho = carrier.attachment;
             let att = r0 * (a_body - rho.cross(&w0_dot) + w0.cross(&w0.cross(&rho)));
+            if let Some(joints) = &mut self.inertial[i] {
+                joints.accelerations(links, &att, &mut out.link_omega_dot[off..off + n]);
+                continue;
+            }
             let s = links[n - 1].q.dot(&att);
             let inv_above = &p.inv_mass_above[off..off + n];
             let inv_length = &p.inv_length[off..off + n];

@@ -1,6 +1,6 @@
 //! A Ch. 4 assembly scenario as a [`Subject`](super::Subject) of the cross-validation
 //! study: the reference is the analytic assembly plant on the model the engine simulates
-//! (its link inertia modelled, so the dense solve) at four times the scenario's
+//! (its link inertia modelled: the structured solve's joint-force cables) at four times the scenario's
 //! substeps; the engine is the rapier tree rooted at the payload.
 
 use slung_models::PayloadAssembly;
