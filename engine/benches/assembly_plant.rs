@@ -3,7 +3,7 @@
 //! substeps, from the tilted, curved-cable state of the second §4.5 case, at the static
 //! hover thrusts. Real-time factor = 1 ms / time per step.
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use slung_engine::{EngineOptions, RapierAssemblyPlant};
 use slung_geometry::{exp_so3, project_tangent, Vec3};
 use slung_models::thesis_ch4::ch4_box;
@@ -49,6 +49,9 @@ fn control_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("ch4_box_control_step_1ms");
     g.sample_size(20);
     g.throughput(Throughput::Elements(1));
+    // Through `dyn Plant`, so that the step stays one symbol a profiler can count
+    // (docs/performance.md, "Engine plant").
+    let plant: &mut dyn Plant = black_box(&mut plant);
     g.bench_function(format!("rapier_{SUBSTEPS}_substeps"), |b| {
         b.iter(|| plant.step(&u, DT).expect("engine step"))
     });

@@ -4,10 +4,11 @@
 //! The engine runs at the substep count that keeps its payload within 1e-4 m of the
 //! converged analytic trajectory over 1 s of the Ch. 3 open-loop swing (measured:
 //! `ENGINE_SUBSTEPS`, docs/engine-convergence.md); the analytic plant at its usual one
-//! RKMK4 step per 1 ms, which is already far more accurate than that. Real-time factor
-//! = 1 ms / time per step; results in docs/engine-convergence.md.
+//! RKMK4 step per 1 ms, which is already far more accurate than that; and the engine at
+//! the scenarios' default 16 substeps. Real-time factor = 1 ms / time per step; results
+//! in docs/engine-convergence.md and docs/performance.md.
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Matrix3;
 use slung_analytic::{AnalyticOptions, AnalyticPlant, Solver};
 use slung_engine::{EngineOptions, RapierPlant};
@@ -79,19 +80,26 @@ fn control_step(c: &mut Criterion) {
     g.sample_size(20);
     g.throughput(Throughput::Elements(1));
 
-    let mut engine = RapierPlant::new(
-        m.clone(),
-        s0.clone(),
-        Disturbance::none(),
-        EngineOptions {
-            substeps: ENGINE_SUBSTEPS,
-            link_inertia: LINK_INERTIA,
-        },
-    )
-    .expect("engine plant");
-    g.bench_function(format!("rapier_{ENGINE_SUBSTEPS}_substeps"), |b| {
-        b.iter(|| engine.step(&[u], DT).expect("engine step"))
-    });
+    // ENGINE_SUBSTEPS, and the scenarios' `[plant.rapier]` default (16), where
+    // docs/performance.md splits a step between rapier and slung (callgrind).
+    for substeps in [ENGINE_SUBSTEPS, EngineOptions::default().substeps] {
+        let mut engine = RapierPlant::new(
+            m.clone(),
+            s0.clone(),
+            Disturbance::none(),
+            EngineOptions {
+                substeps,
+                link_inertia: LINK_INERTIA,
+            },
+        )
+        .expect("engine plant");
+        // Through `dyn Plant`, so that the step stays one symbol a profiler can count
+        // (docs/performance.md, "Engine plant").
+        let plant: &mut dyn Plant = black_box(&mut engine);
+        g.bench_function(format!("rapier_{substeps}_substeps"), |b| {
+            b.iter(|| plant.step(&[u], DT).expect("engine step"))
+        });
+    }
 
     let mut analytic = AnalyticPlant::new(
         m,
