@@ -1,4 +1,5 @@
-//! Atomically written CSV files of numbers: the trace and the control trace.
+//! Atomically written tables of numbers, CSV or Parquet: the trace and the control
+//! trace.
 //!
 //! Numbers are written in the shortest form that reads back to the same bits (the
 //! Żmij algorithm, crate `zmij`, the formatter `serde_json` uses): no allocation per
@@ -7,12 +8,24 @@
 //! back. The text is made on a writer thread: the run's loop only copies each row into
 //! a block, so that on a machine with a second core writing costs the run almost
 //! nothing (docs/performance.md, "End to end").
+//!
+//! Parquet (`slung run --format parquet`) writes the same columns, under the same names,
+//! as required doubles in PLAIN encoding, no dictionary, no statistics and no
+//! compression: the bits of every value as they are, about 6× fewer instructions than
+//! the text and 2.3× fewer bytes (docs/performance.md).
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::Arc;
 use std::thread::JoinHandle;
+
+use parquet::basic::{Encoding, Repetition, Type as PhysicalType};
+use parquet::data_type::DoubleType;
+use parquet::file::properties::{EnabledStatistics, WriterProperties};
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::types::Type;
 
 use crate::HarnessError;
 
@@ -21,14 +34,42 @@ use crate::HarnessError;
 /// comma or newline. Output estimates use it as a bound.
 pub const MAX_VALUE_BYTES: u64 = 25;
 
-/// Rows per block handed to the writer thread.
-const BLOCK_ROWS: usize = 256;
+/// Values per block handed to the writer thread (whole rows, at least one): small
+/// enough that the writer starts early, even when rows are few (the README's run has
+/// 201), so that little is left to write when the loop ends; large enough that handing
+/// over costs nothing beside formatting the block.
+const BLOCK_VALUES: usize = 4096;
 /// Blocks in flight: beyond this the run waits for the writer (memory stays bounded).
-const BLOCKS_IN_FLIGHT: usize = 4;
+const BLOCKS_IN_FLIGHT: usize = 16;
+/// The values a Parquet row group holds at most (8 bytes each, 32 MiB): the writer
+/// thread keeps one group's columns in memory.
+const GROUP_VALUES: usize = 4 << 20;
 
-/// A CSV file of named numeric columns, written through a hidden temporary file that is
-/// renamed into place only by [`AtomicCsv::finish`]. Dropped unfinished (a failed or
-/// interrupted run), every row written so far is kept as `<stem>.failed.csv`, so an
+/// How a table is written.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableFormat {
+    /// Text: a header line and one line per row, each value in its shortest round-trip
+    /// form (docs/trace-format.md).
+    #[default]
+    Csv,
+    /// Apache Parquet: one required double column per CSV column, under its name.
+    Parquet,
+}
+
+impl TableFormat {
+    /// The file name extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            TableFormat::Csv => "csv",
+            TableFormat::Parquet => "parquet",
+        }
+    }
+}
+
+/// A CSV (or Parquet) file of named numeric columns, written through a hidden temporary
+/// file that is renamed into place only by [`AtomicCsv::finish`]. Dropped unfinished (a
+/// failed or interrupted run), every row written so far is kept as `<stem>.failed.csv`
+/// (`.failed.parquet`, a complete Parquet file of those rows), so an
 /// earlier complete file under the final name is never lost or half-overwritten, no
 /// hidden partial file is left, and the partial rows are plainly marked.
 pub struct AtomicCsv {
@@ -47,15 +88,29 @@ pub struct AtomicCsv {
 }
 
 impl AtomicCsv {
-    /// Starts `path` with the header `columns`.
+    /// Starts the CSV file `path` with the header `columns`.
     pub fn create(path: &Path, columns: &[String]) -> Result<Self, HarnessError> {
+        Self::create_as(path, columns, TableFormat::Csv)
+    }
+
+    /// Starts `path` with the columns `columns`, written as `format` (the caller names
+    /// the file, its extension included).
+    pub fn create_as(
+        path: &Path,
+        columns: &[String],
+        format: TableFormat,
+    ) -> Result<Self, HarnessError> {
         let dir = path.parent().unwrap_or(Path::new("."));
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "data".into());
-        let tmp = dir.join(format!(".{stem}.partial.csv"));
-        let failed = dir.join(format!("{stem}.failed.csv"));
+        let ext = format.extension();
+        let tmp = dir.join(format!(".{stem}.partial.{ext}"));
+        let failed = dir.join(format!("{stem}.failed.{ext}"));
+        if format == TableFormat::Parquet {
+            return Self::start_parquet(path, columns, tmp, failed);
+        }
         // The header through the csv crate, which quotes a name that needs it.
         let mut header = csv::Writer::from_writer(Vec::new());
         header
@@ -78,20 +133,92 @@ impl AtomicCsv {
                 source,
             });
         }
+        let width = columns.len();
+        Self::start(path, width, tmp, failed, move |incoming, recycle| {
+            write_blocks(file, width, incoming, recycle)
+        })
+    }
+
+    /// Starts the Parquet file `path`.
+    fn start_parquet(
+        path: &Path,
+        columns: &[String],
+        tmp: PathBuf,
+        failed: PathBuf,
+    ) -> Result<Self, HarnessError> {
+        let perr = |e: parquet::errors::ParquetError| {
+            HarnessError::Other(format!("{}: writing Parquet: {e}", tmp.display()))
+        };
+        let fields = columns
+            .iter()
+            .map(|name| {
+                Type::primitive_type_builder(name, PhysicalType::DOUBLE)
+                    .with_repetition(Repetition::REQUIRED)
+                    .build()
+                    .map(Arc::new)
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(perr)?;
+        let schema = Type::group_type_builder("trace")
+            .with_fields(fields)
+            .build()
+            .map_err(perr)?;
+        // The bits as they are: no dictionary (hashing every value costs more than the
+        // text), no statistics, no compression.
+        let props = WriterProperties::builder()
+            .set_dictionary_enabled(false)
+            .set_encoding(Encoding::PLAIN)
+            .set_statistics_enabled(EnabledStatistics::None)
+            .build();
+        let file = File::create(&tmp).map_err(|source| HarnessError::Io {
+            path: tmp.clone(),
+            what: "cannot create the file",
+            source,
+        })?;
+        let writer = match SerializedFileWriter::new(file, Arc::new(schema), Arc::new(props)) {
+            Ok(w) => w,
+            Err(e) => {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(perr(e));
+            }
+        };
+        let width = columns.len();
+        Self::start(path, width, tmp, failed, move |incoming, recycle| {
+            write_parquet_blocks(writer, width, incoming, recycle)
+        })
+    }
+
+    /// Starts the writer thread `write` on the temporary file.
+    fn start(
+        path: &Path,
+        width: usize,
+        tmp: PathBuf,
+        failed: PathBuf,
+        write: impl FnOnce(Receiver<Vec<f64>>, SyncSender<Vec<f64>>) -> std::io::Result<()>
+            + Send
+            + 'static,
+    ) -> Result<Self, HarnessError> {
         let (blocks, incoming) = sync_channel::<Vec<f64>>(BLOCKS_IN_FLIGHT);
         let (recycle, spare) = sync_channel::<Vec<f64>>(BLOCKS_IN_FLIGHT + 1);
-        let width = columns.len();
-        let writer = std::thread::Builder::new()
+        let writer = match std::thread::Builder::new()
             .name("slung-csv".into())
-            .spawn(move || write_blocks(file, width, incoming, recycle))
-            .map_err(|e| HarnessError::Other(format!("cannot start the writer thread: {e}")))?;
+            .spawn(move || write(incoming, recycle))
+        {
+            Ok(w) => w,
+            Err(e) => {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(HarnessError::Other(format!(
+                    "cannot start the writer thread: {e}"
+                )));
+            }
+        };
         Ok(Self {
             tmp,
             target: path.to_path_buf(),
             failed,
             width,
             rows: 0,
-            block: Vec::with_capacity(BLOCK_ROWS * width),
+            block: Vec::with_capacity(block_values(width)),
             blocks: Some(blocks),
             spare,
             writer: Some(writer),
@@ -101,17 +228,27 @@ impl AtomicCsv {
 
     /// Appends one row (as many values as columns).
     pub fn write(&mut self, values: &[f64]) -> Result<(), HarnessError> {
-        if values.len() != self.width {
+        self.write_with(|block| block.extend_from_slice(values))
+    }
+
+    /// Appends one row that `fill` pushes straight onto the end of the current block
+    /// (it must push as many values as columns, and leave what is there before alone),
+    /// saving the copy from a row buffer of its own.
+    pub fn write_with(&mut self, fill: impl FnOnce(&mut Vec<f64>)) -> Result<(), HarnessError> {
+        let before = self.block.len();
+        fill(&mut self.block);
+        let pushed = self.block.len().wrapping_sub(before);
+        if pushed != self.width {
+            self.block.truncate(before);
             return Err(HarnessError::Other(format!(
                 "{}: a row of {} values for {} columns",
                 self.tmp.display(),
-                values.len(),
+                pushed,
                 self.width
             )));
         }
-        self.block.extend_from_slice(values);
         self.rows += 1;
-        if self.block.len() >= BLOCK_ROWS * self.width.max(1) {
+        if self.block.len() >= block_values(self.width) {
             self.hand_over()?;
         }
         Ok(())
@@ -125,7 +262,7 @@ impl AtomicCsv {
         let next = self
             .spare
             .try_recv()
-            .unwrap_or_else(|_| Vec::with_capacity(BLOCK_ROWS * self.width));
+            .unwrap_or_else(|_| Vec::with_capacity(block_values(self.width)));
         let full = std::mem::replace(&mut self.block, next);
         let sent = self.blocks.as_ref().map(|b| b.send(full));
         match sent {
@@ -210,33 +347,94 @@ impl Drop for AtomicCsv {
     }
 }
 
-/// The writer thread: formats each block's rows and writes them; flushes and syncs the
-/// file when the run closes the channel. Stops at the first error, which the run sees
-/// at its next hand-over or at the end.
+/// The values of a block of rows `width` wide: whole rows, at least one.
+fn block_values(width: usize) -> usize {
+    let width = width.max(1);
+    (BLOCK_VALUES / width).max(1) * width
+}
+
+/// The writer thread: formats each block's rows into one text buffer, reused from block
+/// to block, and writes it with one `write_all`; syncs the file when the run closes the
+/// channel. Stops at the first error, which the run sees at its next hand-over or at the
+/// end.
 fn write_blocks(
-    file: File,
+    mut file: File,
     width: usize,
     incoming: Receiver<Vec<f64>>,
     recycle: SyncSender<Vec<f64>>,
 ) -> std::io::Result<()> {
-    let mut out = BufWriter::with_capacity(1 << 16, file);
     let mut number = zmij::Buffer::new();
-    let mut line: Vec<u8> = Vec::with_capacity(width * MAX_VALUE_BYTES as usize);
+    let mut text: Vec<u8> = Vec::new();
+    for mut block in incoming {
+        text.clear();
+        // Room for the whole block up front: no growth while formatting.
+        text.reserve(block.len() * MAX_VALUE_BYTES as usize);
+        for row in block.chunks(width.max(1)) {
+            for v in row {
+                // `format` writes NaN, inf and -inf as such, like std.
+                text.extend_from_slice(number.format(*v).as_bytes());
+                text.push(b',');
+            }
+            // The row's last separator is its newline.
+            if let Some(last) = text.last_mut() {
+                *last = b'\n';
+            }
+        }
+        file.write_all(&text)?;
+        block.clear();
+        let _ = recycle.try_send(block);
+    }
+    file.sync_all()
+}
+
+/// The Parquet writer thread: gathers the blocks' rows into columns, writes a row group
+/// each [`GROUP_VALUES`] values and at the end, then the footer, and syncs the file. A
+/// run dropped unfinished closes the channel too, so its rows so far make a complete
+/// file.
+fn write_parquet_blocks(
+    mut writer: SerializedFileWriter<File>,
+    width: usize,
+    incoming: Receiver<Vec<f64>>,
+    recycle: SyncSender<Vec<f64>>,
+) -> std::io::Result<()> {
+    let group_rows = (GROUP_VALUES / width.max(1)).max(1);
+    let mut columns: Vec<Vec<f64>> = (0..width).map(|_| Vec::new()).collect();
+    let mut rows = 0;
     for mut block in incoming {
         for row in block.chunks(width.max(1)) {
-            line.clear();
-            for (i, v) in row.iter().enumerate() {
-                if i > 0 {
-                    line.push(b',');
-                }
-                line.extend_from_slice(number.format(*v).as_bytes());
+            for (c, v) in columns.iter_mut().zip(row) {
+                c.push(*v);
             }
-            line.push(b'\n');
-            out.write_all(&line)?;
+            rows += 1;
+            if rows == group_rows {
+                write_group(&mut writer, &mut columns).map_err(std::io::Error::other)?;
+                rows = 0;
+            }
         }
         block.clear();
         let _ = recycle.try_send(block);
     }
-    let file = out.into_inner().map_err(|e| e.into_error())?;
+    if rows > 0 {
+        write_group(&mut writer, &mut columns).map_err(std::io::Error::other)?;
+    }
+    let file = writer.into_inner().map_err(std::io::Error::other)?;
     file.sync_all()
+}
+
+/// Writes `columns` as one row group and empties them.
+fn write_group(
+    writer: &mut SerializedFileWriter<File>,
+    columns: &mut [Vec<f64>],
+) -> Result<(), parquet::errors::ParquetError> {
+    let mut group = writer.next_row_group()?;
+    let mut k = 0;
+    while let Some(mut col) = group.next_column()? {
+        col.typed::<DoubleType>()
+            .write_batch(&columns[k], None, None)?;
+        col.close()?;
+        columns[k].clear();
+        k += 1;
+    }
+    group.close()?;
+    Ok(())
 }

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use slung_models::System;
 use slung_plant::{Input, RigidBodyState, SystemState};
 
-use crate::atomic_csv::AtomicCsv;
+use crate::atomic_csv::{AtomicCsv, TableFormat};
 use crate::HarnessError;
 
 /// The columns of a rigid body: position, velocity, R row-major, Ω.
@@ -46,35 +46,54 @@ pub fn columns(model: &System) -> Vec<String> {
     c
 }
 
-fn rigid(b: &RigidBodyState, out: &mut Vec<f64>) {
-    out.extend(b.x.iter());
-    out.extend(b.v.iter());
-    for i in 0..3 {
-        for j in 0..3 {
-            out.push(b.r[(i, j)]);
-        }
-    }
-    out.extend(b.omega.iter());
+/// A rigid body's columns. Rows are built from fixed-size pieces, each appended with one
+/// copy, rather than value by value.
+fn rigid(b: &RigidBodyState) -> [f64; 18] {
+    let (x, v, r, w) = (&b.x, &b.v, &b.r, &b.omega);
+    [
+        x[0],
+        x[1],
+        x[2],
+        v[0],
+        v[1],
+        v[2],
+        r[(0, 0)],
+        r[(0, 1)],
+        r[(0, 2)],
+        r[(1, 0)],
+        r[(1, 1)],
+        r[(1, 2)],
+        r[(2, 0)],
+        r[(2, 1)],
+        r[(2, 2)],
+        w[0],
+        w[1],
+        w[2],
+    ]
 }
 
 /// One row for `state` with `inputs` (one per vehicle) held over the step that starts
 /// there.
 pub fn row(model: &System, state: &SystemState, inputs: &[Input], out: &mut Vec<f64>) {
     out.clear();
+    append_row(model, state, inputs, out);
+}
+
+/// [`row`] pushed onto the end of `out`, which keeps what it holds.
+pub fn append_row(model: &System, state: &SystemState, inputs: &[Input], out: &mut Vec<f64>) {
     out.push(state.t());
     if let Some(p) = state.rigid_payload() {
-        rigid(p, out);
+        out.extend_from_slice(&rigid(p));
     }
     for i in 0..model.vehicle_count() {
-        rigid(&state.vehicle(model, i), out);
+        out.extend_from_slice(&rigid(&state.vehicle(model, i)));
         let u = inputs.get(i).copied().unwrap_or_else(Input::zero);
-        out.push(u.f);
-        out.extend(u.moment.iter());
+        out.extend_from_slice(&[u.f, u.moment[0], u.moment[1], u.moment[2]]);
         for (l, p) in state.links(i).iter().zip(state.link_points(model, i)) {
-            out.extend(p.x.iter());
-            out.extend(p.v.iter());
-            out.extend(l.q.iter());
-            out.extend(l.omega.iter());
+            let (x, v, q, w) = (&p.x, &p.v, &l.q, &l.omega);
+            out.extend_from_slice(&[
+                x[0], x[1], x[2], v[0], v[1], v[2], q[0], q[1], q[2], w[0], w[1], w[2],
+            ]);
         }
     }
 }
@@ -84,23 +103,32 @@ pub fn row(model: &System, state: &SystemState, inputs: &[Input], out: &mut Vec<
 pub struct TraceWriter {
     csv: AtomicCsv,
     model: System,
-    buffer: Vec<f64>,
 }
 
 impl TraceWriter {
     /// Starts `path` for `model`, writing the header.
     pub fn create(path: &Path, model: &System) -> Result<Self, HarnessError> {
+        Self::create_as(path, model, TableFormat::Csv)
+    }
+
+    /// Starts `path` for `model` as `format` (Parquet: the same columns, under the same
+    /// names).
+    pub fn create_as(
+        path: &Path,
+        model: &System,
+        format: TableFormat,
+    ) -> Result<Self, HarnessError> {
         Ok(Self {
-            csv: AtomicCsv::create(path, &columns(model))?,
+            csv: AtomicCsv::create_as(path, &columns(model), format)?,
             model: model.clone(),
-            buffer: Vec::new(),
         })
     }
 
     /// Appends the row of `state` and `inputs`.
     pub fn write(&mut self, state: &SystemState, inputs: &[Input]) -> Result<(), HarnessError> {
-        row(&self.model, state, inputs, &mut self.buffer);
-        self.csv.write(&self.buffer)
+        let model = &self.model;
+        self.csv
+            .write_with(|block| append_row(model, state, inputs, block))
     }
 
     /// Rows written so far.

@@ -249,6 +249,7 @@ fn slung_run_writes_trace_control_json_and_plots_for_an_assembly() {
         max_output: slung_harness::output_budget::OutputLimit::None,
         replay: false,
         fps: slung_harness::replay::DEFAULT_FPS,
+        format: slung_harness::atomic_csv::TableFormat::Csv,
     })
     .unwrap();
     let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();

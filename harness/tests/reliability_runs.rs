@@ -116,8 +116,9 @@ fn interrupted_by(signal: i32, expected_exit: i32, name: &str, twice: bool) {
     std::fs::write(out.join("run.json"), "{\"earlier\": true}\n").unwrap();
     let sc = write(dir.path(), "long.toml", &swing(1e4, 0.1));
     let mut child = spawn(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-    // A block of rows has reached the writer: rows exist to be kept.
-    wait_for(&out.join(".trace.partial.csv"), 10_000, &mut child);
+    // Rows exist to be kept: 300 kB, some 200 rows of ≈ 1.5 kB (blocks of the writer
+    // thread are ≈ 49 rows of this model).
+    wait_for(&out.join(".trace.partial.csv"), 300_000, &mut child);
     // SAFETY: kill(2) on our own child's pid.
     unsafe { libc::kill(child.id() as i32, signal) };
     if twice {
@@ -198,7 +199,8 @@ fn an_interrupted_closed_loop_keeps_its_control_rows_too() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    wait_for(&out.join(".trace.partial.csv"), 10_000, &mut child);
+    // More than 256 rows of ≈ 6.6 kB (blocks of the writer thread are 11 rows here).
+    wait_for(&out.join(".trace.partial.csv"), 2_000_000, &mut child);
     unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(130));
@@ -327,13 +329,21 @@ fn a_full_disk_is_an_error_naming_the_file_and_loses_nothing() {
         out.to_str().unwrap(),
     ]);
     wait_for(&out.join(".trace.partial.csv"), 0, &mut child);
-    // Then something else fills the disk.
-    let free = slung_harness::output_budget::free_space(&out).unwrap();
-    std::fs::write(
-        root.join("filler"),
-        vec![0u8; free.saturating_sub(4096) as usize],
-    )
-    .unwrap();
+    // Then something else fills the disk, while the run goes on writing (its writer
+    // thread hands over a block every 11 rows here): as much as fits.
+    {
+        use std::io::Write;
+        let mut filler = std::fs::File::create(root.join("filler")).unwrap();
+        let chunk = vec![0u8; 1 << 16];
+        loop {
+            match filler.write(&chunk) {
+                Ok(0) => break,
+                Ok(_) => {}
+                Err(e) if e.raw_os_error() == Some(libc::ENOSPC) => break,
+                Err(e) => panic!("filling the disk: {e}"),
+            }
+        }
+    }
     let o = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");

@@ -1,10 +1,15 @@
 //! Trace numbers read back to the same bits (docs/trace-format.md): every f64 that
 //! `AtomicCsv` writes — random ones, and the special values a simulation can produce
-//! (±0, subnormals, the extremes, ±inf, NaN) — parses back from the file bit for bit
-//! (NaN as a NaN), and every row is whole.
+//! (±0, subnormals, the extremes, ±inf, NaN) and random bit patterns — parses back from
+//! the file bit for bit (NaN as a NaN), every row is whole, and the file's bytes are the
+//! documented text: each value in its shortest round-trip form (`zmij`; `NaN`, `inf`,
+//! `-inf`), comma-separated, one line per row. The same for Parquet
+//! (`slung run --format parquet`): the values to the bit, under the CSV's column names.
 
 use proptest::prelude::*;
-use slung_harness::atomic_csv::AtomicCsv;
+use std::path::Path;
+
+use slung_harness::atomic_csv::{AtomicCsv, TableFormat};
 use slung_harness::trace_read::Trace;
 
 const SPECIAL: [f64; 16] = [
@@ -26,7 +31,7 @@ const SPECIAL: [f64; 16] = [
     f64::NAN,
 ];
 
-/// Writes `rows` (time first, increasing) and reads them back.
+/// Writes `rows` (time first, increasing) and reads them back, checking the bytes.
 fn round_trip(rows: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("trace.csv");
@@ -39,7 +44,80 @@ fn round_trip(rows: &[Vec<f64>]) -> Vec<Vec<f64>> {
         csv.write(r).unwrap();
     }
     csv.finish().unwrap();
+    assert_eq!(
+        String::from_utf8(std::fs::read(&path).unwrap()).unwrap(),
+        expected_text(&columns, rows),
+        "the file is not the documented text"
+    );
     Trace::read(&path).unwrap().rows
+}
+
+/// The file the trace format documents, value by value.
+fn expected_text(columns: &[String], rows: &[Vec<f64>]) -> String {
+    let mut text = columns.join(",");
+    text.push('\n');
+    let mut number = zmij::Buffer::new();
+    for r in rows {
+        let line: Vec<String> = r.iter().map(|v| number.format(*v).to_string()).collect();
+        text.push_str(&line.join(","));
+        text.push('\n');
+    }
+    text
+}
+
+/// Writes `rows` as Parquet and reads them back, checking the column names.
+fn parquet_round_trip(rows: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("trace.parquet");
+    let width = rows[0].len();
+    let columns: Vec<String> = std::iter::once("t".to_string())
+        .chain((1..width).map(|j| format!("v{j}.q\"x,")))
+        .collect();
+    let mut w = AtomicCsv::create_as(&path, &columns, TableFormat::Parquet).unwrap();
+    for r in rows {
+        w.write(r).unwrap();
+    }
+    w.finish().unwrap();
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["trace.parquet"], "only the file, no hidden one");
+    let (header, back) = read_parquet(&path);
+    assert_eq!(header, columns);
+    back
+}
+
+/// A Parquet table's column names and rows.
+fn read_parquet(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    use parquet::column::reader::get_typed_column_reader;
+    use parquet::data_type::DoubleType;
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let reader = SerializedFileReader::new(std::fs::File::open(path).unwrap()).unwrap();
+    let meta = reader.metadata();
+    let names: Vec<String> = meta
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    let mut columns = vec![Vec::new(); names.len()];
+    for g in 0..meta.num_row_groups() {
+        let group = reader.get_row_group(g).unwrap();
+        let n = group.metadata().num_rows() as usize;
+        for (j, column) in columns.iter_mut().enumerate() {
+            let mut r = get_typed_column_reader::<DoubleType>(group.get_column_reader(j).unwrap());
+            let mut values = Vec::new();
+            let (records, _, _) = r.read_records(n, None, None, &mut values).unwrap();
+            assert_eq!(records, n);
+            column.extend(values);
+        }
+    }
+    let rows = (0..columns.first().map_or(0, Vec::len))
+        .map(|i| columns.iter().map(|c| c[i]).collect())
+        .collect();
+    (names, rows)
 }
 
 fn same_bits(a: f64, b: f64) -> bool {
@@ -70,6 +148,28 @@ fn special_values_read_back_exactly() {
     }
 }
 
+#[test]
+fn special_values_read_back_exactly_from_parquet() {
+    let rows: Vec<Vec<f64>> = (0..600)
+        .map(|k| {
+            let mut r = vec![k as f64 * 1e-3];
+            r.extend(
+                SPECIAL
+                    .iter()
+                    .map(|v| v * if k % 2 == 0 { 1.0 } else { -1.0 }),
+            );
+            r
+        })
+        .collect();
+    let back = parquet_round_trip(&rows);
+    assert_eq!(back.len(), rows.len());
+    for (a, b) in rows.iter().zip(&back) {
+        for (x, y) in a.iter().zip(b) {
+            assert_eq!(x.to_bits(), y.to_bits(), "{x:e} came back as {y:e}");
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -94,4 +194,127 @@ proptest! {
             }
         }
     }
+
+    #[test]
+    fn random_bit_patterns_read_back_exactly(
+        bits in prop::collection::vec(prop::collection::vec(any::<u64>(), 9), 1..300)
+    ) {
+        // Every f64 there is: subnormals, NaNs with any payload and sign, ±inf.
+        let rows: Vec<Vec<f64>> = bits
+            .iter()
+            .enumerate()
+            .map(|(k, b)| {
+                let mut r = vec![k as f64];
+                r.extend(b.iter().map(|b| f64::from_bits(*b)));
+                r
+            })
+            .collect();
+        let back = round_trip(&rows);
+        prop_assert_eq!(back.len(), rows.len());
+        for (a, b) in rows.iter().zip(&back) {
+            for (x, y) in a.iter().zip(b) {
+                prop_assert!(same_bits(*x, *y), "{:e} came back as {:e}", x, y);
+            }
+        }
+    }
+
+    #[test]
+    fn random_bit_patterns_read_back_exactly_from_parquet(
+        bits in prop::collection::vec(prop::collection::vec(any::<u64>(), 9), 1..700)
+    ) {
+        // Parquet keeps the bits themselves, NaN payloads included.
+        let rows: Vec<Vec<f64>> = bits
+            .iter()
+            .enumerate()
+            .map(|(k, b)| {
+                let mut r = vec![k as f64];
+                r.extend(b.iter().map(|b| f64::from_bits(*b)));
+                r
+            })
+            .collect();
+        let back = parquet_round_trip(&rows);
+        prop_assert_eq!(back.len(), rows.len());
+        for (a, b) in rows.iter().zip(&back) {
+            for (x, y) in a.iter().zip(b) {
+                prop_assert_eq!(x.to_bits(), y.to_bits(), "{:e} came back as {:e}", x, y);
+            }
+        }
+    }
+}
+
+/// `slung run --format parquet`: trace.parquet and control.parquet hold what trace.csv
+/// and control.csv hold, under the same names, to the bit; switching formats in one
+/// directory leaves only the new run's files; a diverging run keeps its rows in a
+/// readable trace.failed.parquet.
+#[test]
+fn slung_run_writes_the_csv_trace_as_parquet() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let run = |scenario: &Path, format: &str| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_slung"))
+            .args(["run", "--quiet", "--format", format, "--out"])
+            .arg(&out)
+            .arg(scenario)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    // Closed loop: control.csv too.
+    let scenario = root.join("scenarios/ch3-five-link.toml");
+    run(&scenario, "csv");
+    let csv = Trace::read(&out.join("trace.csv")).unwrap();
+    let control = Trace::read(&out.join("control.csv")).unwrap();
+    run(&scenario, "parquet");
+    assert!(
+        !out.join("trace.csv").exists(),
+        "the csv of the earlier run is stale"
+    );
+    assert!(!out.join("control.csv").exists());
+    for (t, path) in [(&csv, "trace.parquet"), (&control, "control.parquet")] {
+        let (names, rows) = read_parquet(&out.join(path));
+        assert_eq!(names, t.columns, "{path}");
+        assert_eq!(rows.len(), t.rows.len(), "{path}");
+        for (a, b) in t.rows.iter().zip(&rows) {
+            for (x, y) in a.iter().zip(b) {
+                assert!(same_bits(*x, *y), "{path}: {x:e} came back as {y:e}");
+            }
+        }
+    }
+    let hidden: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+    // A diverging run: exit 2, the earlier trace.parquet untouched, the partial rows
+    // readable.
+    let before = std::fs::read(out.join("trace.parquet")).unwrap();
+    let text = std::fs::read_to_string(root.join("scenarios/ch3-open-loop-swing.toml"))
+        .unwrap()
+        .replace("M = [1e-3, -2e-3, 5e-4]", "M = [1e7, -2e7, 5e6]")
+        .replace("../models/", &format!("{}/models/", root.display()));
+    let bad = dir.path().join("diverge.toml");
+    std::fs::write(&bad, text).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_slung"))
+        .args(["run", "--quiet", "--format", "parquet", "--out"])
+        .arg(&out)
+        .arg(&bad)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("diverge"), "{err}");
+    assert!(err.contains("trace.parquet was not touched"), "{err}");
+    assert_eq!(std::fs::read(out.join("trace.parquet")).unwrap(), before);
+    let (names, rows) = read_parquet(&out.join("trace.failed.parquet"));
+    assert_eq!(names.first().map(String::as_str), Some("t"));
+    assert!(!rows.is_empty());
+    // --plots and --replay read trace.csv: refused with parquet.
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_slung"))
+        .args(["run", "--format", "parquet", "--plots"])
+        .arg(&scenario)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
 }

@@ -16,6 +16,7 @@ use std::time::Instant;
 
 use clap::Args;
 
+use crate::atomic_csv::TableFormat;
 use crate::output_budget::OutputLimit;
 use crate::plants::PlantKind;
 use crate::run::simulate;
@@ -33,6 +34,9 @@ pub struct BenchArgs {
     /// Runs of each measurement; the fastest is reported.
     #[arg(long, default_value_t = 5)]
     pub repeat: usize,
+    /// The format `slung run` writes its trace in (as `slung run --format`).
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: TableFormat,
 }
 
 /// One scenario's figures, seconds.
@@ -57,6 +61,7 @@ pub fn bench(
     path: &std::path::Path,
     plant: PlantKind,
     repeat: usize,
+    format: TableFormat,
 ) -> Result<BenchFigures, HarnessError> {
     let scenario = crate::load_scenario(path)?;
     let grid = scenario.grid();
@@ -76,9 +81,11 @@ pub fn bench(
         let start = Instant::now();
         let s = crate::load_scenario(path)?;
         let mut p = s.build_plant(plant)?;
-        super::run::write_run(
+        let mut c = s.controller();
+        super::run::write_run_as(
             s.as_ref(),
             p.as_mut(),
+            c.as_mut(),
             &super::run::RunOutput {
                 source: path,
                 plant_name: plant.name(),
@@ -87,6 +94,7 @@ pub fn bench(
                 max_output: OutputLimit::None,
                 extra: None,
             },
+            format,
         )?;
         run_seconds = run_seconds.min(start.elapsed().as_secs_f64());
     }
@@ -119,7 +127,7 @@ pub fn execute(a: BenchArgs) -> Result<(), HarnessError> {
     );
     println!("|---|---|---|---|---|---|---|---|---|");
     for path in &a.scenarios {
-        let f = bench(path, a.plant, a.repeat)?;
+        let f = bench(path, a.plant, a.repeat, a.format)?;
         println!(
             "| {} | {} | {} | {} | {:.3} | {:.0} | {:.4} | {:.0} | {:.0} % |",
             f.name,

@@ -7,6 +7,7 @@ use clap::Args;
 use slung_controllers::Controller;
 use slung_plant::Plant;
 
+use crate::atomic_csv::TableFormat;
 use crate::control::control_trace::ControlTraceWriter;
 use crate::output_budget::{OutputLimit, PlannedFile, DEFAULT_MAX_OUTPUT};
 use crate::plants::PlantKind;
@@ -46,6 +47,11 @@ pub struct RunArgs {
     /// The replay's frame budget: at most this many frames per simulated second.
     #[arg(long, default_value_t = DEFAULT_FPS, requires = "replay")]
     pub fps: f64,
+    /// How the trace (and control trace) are written: `csv` (DIR/trace.csv) or
+    /// `parquet` (DIR/trace.parquet, the same columns; not with --plots or --replay,
+    /// which read trace.csv).
+    #[arg(long, value_enum, default_value = "csv", conflicts_with_all = ["plots", "replay"])]
+    pub format: TableFormat,
 }
 
 /// What [`write_run`] wrote.
@@ -102,9 +108,24 @@ pub fn write_run_with(
     controller: &mut dyn Controller,
     o: &RunOutput<'_>,
 ) -> Result<RunWritten, HarnessError> {
+    write_run_as(scenario, plant, controller, o, TableFormat::Csv)
+}
+
+/// [`write_run_with`] writing the trace and control trace as `format`: trace.csv or
+/// trace.parquet (control.csv or control.parquet). When the run succeeds, the trace and
+/// control trace of the other format that an earlier run left in the directory are
+/// removed, as they would no longer belong to its run.json.
+pub fn write_run_as(
+    scenario: &dyn Scenario,
+    plant: &mut dyn Plant,
+    controller: &mut dyn Controller,
+    o: &RunOutput<'_>,
+    format: TableFormat,
+) -> Result<RunWritten, HarnessError> {
     create_out(o.out)?;
-    let trace_path = o.out.join("trace.csv");
-    let control_path = o.out.join("control.csv");
+    let ext = format.extension();
+    let trace_path = o.out.join(format!("trace.{ext}"));
+    let control_path = o.out.join(format!("control.{ext}"));
     let columns = controller.diagnostic_columns();
     let grid = scenario.grid();
     let rows = (grid.steps / grid.output_every) as u64 + 1;
@@ -122,7 +143,7 @@ pub fn write_run_with(
     }
     crate::output_budget::check(o.out, &planned, o.max_output)
         .map_err(|e| HarnessError::scenario(o.source, e.to_string()))?;
-    let mut trace = TraceWriter::create(&trace_path, scenario.system())?;
+    let mut trace = TraceWriter::create_as(&trace_path, scenario.system(), format)?;
     // Closed loop: the controller's diagnostics go to control.csv, row by row with the
     // trace (docs/trace-format.md).
     let mut control = if columns.is_empty() {
@@ -136,7 +157,11 @@ pub fn write_run_with(
         }
         None
     } else {
-        Some(ControlTraceWriter::create(&control_path, &columns)?)
+        Some(ControlTraceWriter::create_as(
+            &control_path,
+            &columns,
+            format,
+        )?)
     };
     let started = std::time::Instant::now();
     let outcome = simulate(&grid, plant, controller, o.progress, |s, u, c| {
@@ -148,7 +173,7 @@ pub fn write_run_with(
     });
     let mut outcome = match outcome {
         Ok(o) => o,
-        Err(e) => return Err(failed_run(scenario, o, e, trace, control)),
+        Err(e) => return Err(failed_run(scenario, o, e, trace, control, &trace_path)),
     };
     let rows = trace.rows();
     trace.finish()?;
@@ -165,6 +190,21 @@ pub fn write_run_with(
         v.extend(x);
     }
     write_json_atomic(&o.out.join("run.json"), &value)?;
+    let other = match format {
+        TableFormat::Csv => TableFormat::Parquet,
+        TableFormat::Parquet => TableFormat::Csv,
+    }
+    .extension();
+    for stale in ["trace", "control"] {
+        let path = o.out.join(format!("{stale}.{other}"));
+        if path.exists() {
+            std::fs::remove_file(&path).map_err(|source| HarnessError::Io {
+                path: path.clone(),
+                what: "cannot remove the stale trace of the other format",
+                source,
+            })?;
+        }
+    }
     Ok(RunWritten {
         steps: outcome.steps,
         wall_seconds: outcome.wall_seconds,
@@ -201,9 +241,11 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
     }
     for (kind, dir) in a.plant.iter().zip(&dirs) {
         let mut plant = scenario.build_plant(*kind)?;
-        let w = write_run(
+        let mut controller = scenario.controller();
+        let w = write_run_as(
             scenario,
             plant.as_mut(),
+            controller.as_mut(),
             &RunOutput {
                 source: &a.scenario,
                 plant_name: kind.name(),
@@ -212,6 +254,7 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
                 max_output: a.max_output,
                 extra: None,
             },
+            a.format,
         )?;
         finish(
             &a,
@@ -258,7 +301,11 @@ fn finish(
             format!("{factor:.2}")
         },
         trace_path.display(),
-        if closed_loop { ", control.csv" } else { "" }
+        if closed_loop {
+            format!(", control.{}", a.format.extension())
+        } else {
+            String::new()
+        }
     );
     if a.plots {
         let written = crate::plot::plot_dir(dir, None)?;
@@ -281,6 +328,7 @@ fn failed_run(
     error: HarnessError,
     trace: TraceWriter,
     control: Option<ControlTraceWriter>,
+    trace_path: &Path,
 ) -> HarnessError {
     let rows = trace.rows();
     let trace_failed = trace.failed_path().to_path_buf();
@@ -311,7 +359,7 @@ fn failed_run(
     } else {
         kept.push_str(&format!(", the record in {}", record_path.display()));
     }
-    let untouched = format!("{} was not touched", o.out.join("trace.csv").display());
+    let untouched = format!("{} was not touched", trace_path.display());
     match error {
         e @ HarnessError::Interrupted { .. } => {
             eprintln!("{}: {e}; kept {kept}; {untouched}", o.source.display());
