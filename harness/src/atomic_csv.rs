@@ -15,7 +15,7 @@
 //! the text and 2.3× fewer bytes (docs/performance.md).
 
 use std::fs::File;
-use std::io::Write;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::Arc;
@@ -41,9 +41,10 @@ pub const MAX_VALUE_BYTES: u64 = 25;
 const BLOCK_VALUES: usize = 4096;
 /// Blocks in flight: beyond this the run waits for the writer (memory stays bounded).
 const BLOCKS_IN_FLIGHT: usize = 16;
-/// The values a Parquet row group holds at most (8 bytes each, 32 MiB): the writer
-/// thread keeps one group's columns in memory.
-const GROUP_VALUES: usize = 4 << 20;
+/// The values a Parquet row group holds at most (8 bytes each, 1 MiB): the writer
+/// thread keeps one group's columns in memory, and writes each group as soon as it is
+/// full, during the run rather than after it.
+const GROUP_VALUES: usize = 1 << 17;
 
 /// How a table is written.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -175,6 +176,8 @@ impl AtomicCsv {
             what: "cannot create the file",
             source,
         })?;
+        // Buffered: the crate writes each page and each page header by itself.
+        let file = BufWriter::with_capacity(1 << 20, file);
         let writer = match SerializedFileWriter::new(file, Arc::new(schema), Arc::new(props)) {
             Ok(w) => w,
             Err(e) => {
@@ -347,6 +350,24 @@ impl Drop for AtomicCsv {
     }
 }
 
+/// Asks the kernel to start writing what `file` holds to disk now, without waiting, so
+/// that the run's final fsync finds little left to do: it took 9-11 ms of a 16 ms run
+/// for the 3.1 MB trace of a row every step (docs/performance.md). An error here would
+/// show again at that fsync, which reports it; elsewhere than Linux, nothing.
+fn start_writeback(file: &File) {
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::fd::AsRawFd;
+        // SAFETY: sync_file_range(2) on a file descriptor this function borrows; it
+        // reads and writes no memory of ours.
+        unsafe {
+            libc::sync_file_range(file.as_raw_fd(), 0, 0, libc::SYNC_FILE_RANGE_WRITE);
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = file;
+}
+
 /// The values of a block of rows `width` wide: whole rows, at least one.
 fn block_values(width: usize) -> usize {
     let width = width.max(1);
@@ -381,6 +402,7 @@ fn write_blocks(
             }
         }
         file.write_all(&text)?;
+        start_writeback(&file);
         block.clear();
         let _ = recycle.try_send(block);
     }
@@ -392,7 +414,7 @@ fn write_blocks(
 /// run dropped unfinished closes the channel too, so its rows so far make a complete
 /// file.
 fn write_parquet_blocks(
-    mut writer: SerializedFileWriter<File>,
+    mut writer: SerializedFileWriter<BufWriter<File>>,
     width: usize,
     incoming: Receiver<Vec<f64>>,
     recycle: SyncSender<Vec<f64>>,
@@ -408,6 +430,8 @@ fn write_parquet_blocks(
             rows += 1;
             if rows == group_rows {
                 write_group(&mut writer, &mut columns).map_err(std::io::Error::other)?;
+                writer.inner_mut().flush()?;
+                start_writeback(writer.inner_mut().get_ref());
                 rows = 0;
             }
         }
@@ -418,12 +442,13 @@ fn write_parquet_blocks(
         write_group(&mut writer, &mut columns).map_err(std::io::Error::other)?;
     }
     let file = writer.into_inner().map_err(std::io::Error::other)?;
+    let file = file.into_inner().map_err(|e| e.into_error())?;
     file.sync_all()
 }
 
 /// Writes `columns` as one row group and empties them.
 fn write_group(
-    writer: &mut SerializedFileWriter<File>,
+    writer: &mut SerializedFileWriter<BufWriter<File>>,
     columns: &mut [Vec<f64>],
 ) -> Result<(), parquet::errors::ParquetError> {
     let mut group = writer.next_row_group()?;

@@ -170,6 +170,25 @@ fn special_values_read_back_exactly_from_parquet() {
     }
 }
 
+#[test]
+fn parquet_row_groups_join_in_order() {
+    // 30,000 rows of 9: 270,000 values, three row groups of at most 2^17 values.
+    let rows: Vec<Vec<f64>> = (0..30_000)
+        .map(|k| {
+            let mut r = vec![k as f64 * 1e-3];
+            r.extend((1..9).map(|j| f64::from_bits((k as u64) << 20 | j)));
+            r
+        })
+        .collect();
+    let back = parquet_round_trip(&rows);
+    assert_eq!(back.len(), rows.len());
+    for (a, b) in rows.iter().zip(&back) {
+        for (x, y) in a.iter().zip(b) {
+            assert_eq!(x.to_bits(), y.to_bits());
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
