@@ -11,8 +11,8 @@
 //!
 //! Parquet (`slung run --format parquet`) writes the same columns, under the same names,
 //! as required doubles in PLAIN encoding, no dictionary, no statistics and no
-//! compression: the bits of every value as they are, about 6× fewer instructions than
-//! the text and 2.3× fewer bytes (docs/performance.md).
+//! compression: the bits of every value as they are, 3.4–4× fewer instructions than
+//! the text and 2.2–2.3× fewer bytes (docs/performance.md).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
