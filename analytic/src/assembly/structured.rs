@@ -41,10 +41,12 @@ pub(crate) struct Structured {
     diag: Vec<f64>,
     /// Super-diagonal (= sub-diagonal: the matrix is symmetric).
     sup: Vec<f64>,
-    /// uᵢ = A⁻¹rᵢ, N.
+    /// The diagonal −(1/m_above + 1/m_below) of each row before elimination (constant).
+    diag0: Vec<f64>,
+    /// The eliminated right-hand side rᵢ, then the tensions Tᵢ, N.
     u: Vec<f64>,
-    /// wᵢ = A⁻¹e_{nᵢ}, kg.
-    w: Vec<f64>,
+    /// Per vehicle: w_i,nᵢ = (A⁻¹e_{nᵢ})_nᵢ, kg.
+    w_last: Vec<f64>,
     /// The payload with the last link masses m_i,nᵢ fixed at ρᵢ, as one rigid body about
     /// x₀ (body frame, constant): mass m₀ + Σm_i,nᵢ, first moment c = Σ m_i,nᵢ ρᵢ, inertia
     /// J₀ − Σ m_i,nᵢ ρ̂ᵢ².
@@ -62,8 +64,19 @@ impl Structured {
         Self {
             diag: vec![0.0; n],
             sup: vec![0.0; n],
+            diag0: p
+                .inv_mass_above
+                .iter()
+                .enumerate()
+                .map(|(g, inv)| {
+                    // The point below link g is the one above link g + 1, except at the
+                    // attachment (its acceleration is kinematic).
+                    let last = p.offsets.contains(&(g + 1));
+                    -(inv + if last { 0.0 } else { p.inv_mass_above[g + 1] })
+                })
+                .collect(),
             u: vec![0.0; n],
-            w: vec![0.0; n],
+            w_last: vec![0.0; p.model.carriers.len()],
             rigid_mass: p.model.payload.mass + p.model.carriers.iter().map(last_mass).sum::<f64>(),
             rigid_moment: p
                 .model
@@ -141,8 +154,8 @@ impl Structured {
                     return false;
                 }
                 let (sigma, m) = joints.payload_force();
-                let m_b = r0.transpose() * m * r0;
-                let f_b = r0.transpose() * sigma - m_b * w0.cross(&w0.cross(&rho));
+                let m_b = r0.tr_mul(&(m * r0));
+                let f_b = r0.tr_mul(&sigma) - m_b * w0.cross(&w0.cross(&rho));
                 let rho_hat = hat(&rho);
                 let m_rho = m_b * rho_hat;
                 let mut block = lhs.fixed_view_mut::<3, 3>(0, 0);
@@ -157,49 +170,44 @@ impl Structured {
                 ang += rho.cross(&f_b);
                 continue;
             }
+            let links = &links[..n];
             let inv_above = &p.inv_mass_above[off..off + n];
             let length = &p.length[off..off + n];
+            let diag0 = &self.diag0[off..off + n];
             let diag = &mut self.diag[off..off + n];
             let sup = &mut self.sup[off..off + n];
             let u = &mut self.u[off..off + n];
-            let w = &mut self.w[off..off + n];
             // Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the
             // attachment, whose acceleration is not an unknown of this system). The
-            // 1/m of the point below row k is the 1/m above row k+1.
+            // diagonal −(1/m_above + 1/m_below) is the model's (`diag0`); the
+            // super-diagonal q_k·q_k+1/m_below is the state's. Each row is assembled and
+            // Thomas-eliminated in one pass (sub-diagonal = sup of the row above); the
+            // right-hand side e_n of wᵢ is untouched by the elimination, so only its last
+            // entry is ever needed, and the back-substitution waits for q·äᵢ (below).
+            let (mut sup_above, mut diag_above, mut u_above) = (0.0, 1.0, 0.0);
             for k in 0..n {
                 let q = links[k].q;
-                let w2 = links[k].omega.cross(&q).norm_squared();
-                let mut r = -length[k] * w2;
-                if k + 1 < n {
-                    let inv_below = inv_above[k + 1];
-                    diag[k] = -(inv_above[k] + inv_below);
-                    sup[k] = q.dot(&links[k + 1].q) * inv_below;
+                let mut r = -length[k] * links[k].omega.cross(&q).norm_squared();
+                let s_k = if k + 1 < n {
+                    q.dot(&links[k + 1].q) * inv_above[k + 1]
                 } else {
-                    diag[k] = -inv_above[k];
-                    sup[k] = 0.0;
                     // Gravity on the attachment side does not cancel: äᵢ is kinematic.
                     r += q.z * GRAVITY;
-                }
+                    0.0
+                };
                 if k == 0 {
                     r += q.dot(&force[i]) * inv_above[0];
                 }
-                u[k] = r;
-                w[k] = 0.0;
+                let f = sup_above / diag_above;
+                let d = diag0[k] - f * sup_above;
+                let r = r - f * u_above;
+                (diag[k], sup[k], u[k]) = (d, s_k, r);
+                (sup_above, diag_above, u_above) = (s_k, d, r);
             }
-            w[n - 1] = 1.0;
-            // Thomas forward elimination (sub-diagonal = sup of the row above); the unit
-            // right-hand side e_n is untouched by it.
-            for k in 1..n {
-                let f = sup[k - 1] / diag[k - 1];
-                diag[k] -= f * sup[k - 1];
-                u[k] -= f * u[k - 1];
-            }
+            // Last row: u_n = (A⁻¹rᵢ)_n and w_n = (A⁻¹e_n)_n = 1/d_n.
+            let w_last = 1.0 / diag[n - 1];
             u[n - 1] /= diag[n - 1];
-            w[n - 1] /= diag[n - 1];
-            for k in (0..n - 1).rev() {
-                u[k] = (u[k] - sup[k] * u[k + 1]) / diag[k];
-                w[k] = -sup[k] * w[k + 1] / diag[k];
-            }
+            self.w_last[i] = w_last;
             // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
             // effective mass κᵢ along the last link (κᵢ = −w_n > 0) plus a force. In the
             // body frame, with äᵢ = a − ρ̂ᵢΩ̇₀ + Ω₀×(Ω₀×ρᵢ), its wrench about x₀ is
@@ -207,7 +215,7 @@ impl Structured {
             // link's line), σᵢ = −u_n − κᵢ q·(Ω₀×(Ω₀×ρᵢ)): a rank-one update.
             let q_body = r0.transpose() * links[n - 1].q;
             let moment_arm = rho.cross(&q_body);
-            let kappa = -w[n - 1];
+            let kappa = -w_last;
             let sigma = -u[n - 1] - kappa * q_body.dot(&w0.cross(&w0.cross(&rho)));
             let z = Vector6::new(
                 q_body.x,
@@ -242,23 +250,29 @@ impl Structured {
                 joints.accelerations(links, &att, &mut out.link_omega_dot[off..off + n]);
                 continue;
             }
+            // The tensions Tᵢ = A⁻¹(rᵢ − e_n s), s = q_n·äᵢ: the last from uᵢ − wᵢ s, the
+            // rest by the Thomas back-substitution of the eliminated rows, in place.
+            let links = &links[..n];
             let s = links[n - 1].q.dot(&att);
+            let diag = &self.diag[off..off + n];
+            let sup = &self.sup[off..off + n];
+            let tension = &mut self.u[off..off + n];
+            tension[n - 1] -= self.w_last[i] * s;
+            for k in (0..n - 1).rev() {
+                tension[k] = (tension[k] - sup[k] * tension[k + 1]) / diag[k];
+            }
             let inv_above = &p.inv_mass_above[off..off + n];
             let inv_length = &p.inv_length[off..off + n];
-            let tension = |k: usize| self.u[off + k] - self.w[off + k] * s;
-            let mut t_k = tension(0);
-            let mut above = ge3 + (force[i] + links[0].q * t_k) * inv_above[0];
+            let omega_dot = &mut out.link_omega_dot[off..off + n];
+            let mut above = ge3 + (force[i] + links[0].q * tension[0]) * inv_above[0];
             for k in 0..n {
                 let q = links[k].q;
                 let below = if k + 1 < n {
-                    let t_next = tension(k + 1);
-                    let acc = ge3 + (links[k + 1].q * t_next - q * t_k) * inv_above[k + 1];
-                    t_k = t_next;
-                    acc
+                    ge3 + (links[k + 1].q * tension[k + 1] - q * tension[k]) * inv_above[k + 1]
                 } else {
                     att
                 };
-                out.link_omega_dot[off + k] = q.cross(&(below - above)) * inv_length[k];
+                omega_dot[k] = q.cross(&(below - above)) * inv_length[k];
                 above = below;
             }
         }
