@@ -71,21 +71,27 @@ impl LieGroupState for AssemblyState {
         tree.v_dot = flat.payload_acceleration;
         tree.r_generator = p.omega;
         tree.omega_dot = flat.payload_angular_acceleration;
-        let model = &field.prepared.model;
+        // The solve wrote every ω̇_ij: hand its buffer over instead of copying it (the
+        // one handed back is overwritten by the next solve).
+        std::mem::swap(&mut tree.link_omega_dot, &mut flat.link_omega_dot);
+        let prepared = &field.prepared;
         let d = &field.disturbance;
         let mut power = 0.0;
-        let mut g = 0;
         for (i, c) in state.carriers.iter().enumerate() {
             out.vehicle_r_generator[i] = c.omega;
             out.vehicle_omega_dot[i] = flat.vehicle_angular_acceleration[i];
+            let (first, last) = (prepared.offsets[i], prepared.offsets[i + 1]);
             // ẋᵢ = v₀ + R₀(Ω₀ × ρᵢ) − Σⱼ l_ij q̇_ij (eq. `xi`), for the power of Fᵢ.
-            let mut v = p.v + p.r * p.omega.cross(&model.carriers[i].attachment);
-            for l in &c.links {
+            let mut v = p.v + p.r * p.omega.cross(&prepared.model.carriers[i].attachment);
+            for ((l, g), length) in c
+                .links
+                .iter()
+                .zip(&mut tree.q_generator[first..last])
+                .zip(&prepared.length[first..last])
+            {
                 let tangent = l.omega - l.q * l.q.dot(&l.omega);
-                tree.q_generator[g] = tangent;
-                tree.link_omega_dot[g] = flat.link_omega_dot[g];
-                v -= tangent.cross(&l.q) * field.prepared.length[g];
-                g += 1;
+                *g = tangent;
+                v -= tangent.cross(&l.q) * *length;
             }
             let force = -c.r.column(2) * inputs[i].f + d.force(i);
             power += force.dot(&v) + (inputs[i].moment + d.moment(i)).dot(&c.omega);
