@@ -225,7 +225,13 @@ impl Structured {
                 moment_arm.y,
                 moment_arm.z,
             );
-            lhs.ger(kappa, &z, &z, 1.0);
+            // Only the lower triangle: solve_spd6 reads no more.
+            for j in 0..6 {
+                let kz = kappa * z[j];
+                for i in j..6 {
+                    lhs[(i, j)] += kz * z[i];
+                }
+            }
             lin += q_body * sigma;
             ang += moment_arm * sigma;
         }
