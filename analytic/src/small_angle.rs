@@ -32,6 +32,10 @@ impl So3Maps for Series {
     fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
         dexp_inv_small(u, w)
     }
+    #[inline]
+    fn move_rotation(r: &Mat3, k: &Vec3, scale: f64) -> Mat3 {
+        rotate_small(r, &(k * scale))
+    }
 }
 
 /// θ² below which the series are used.
@@ -90,6 +94,26 @@ pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
     Mat3::identity() + h * b + h * h * c
 }
 
+/// R exp(û), without forming exp(û): R exp(û) = R + b Rû + c (Rû)û (Rodrigues), and
+/// row i of Rû is (rᵢ × u)ᵀ (rᵢ·(u × v) = (rᵢ × u)·v), so each row of the product is
+/// rᵢ + b (rᵢ × u) + c (rᵢ × u) × u: two cross products per row instead of û², exp(û)
+/// and a 3×3 product.
+#[inline]
+pub(crate) fn rotate_small(r: &Mat3, u: &Vec3) -> Mat3 {
+    let t2 = u.norm_squared();
+    if t2 >= SERIES_LIMIT {
+        return r * exp_so3(u);
+    }
+    let (_, b, c) = rodrigues_coefficients(t2);
+    let row = |i: usize| {
+        let ri = Vec3::new(r[(i, 0)], r[(i, 1)], r[(i, 2)]);
+        let ru = ri.cross(u);
+        ri + ru * b + ru.cross(u) * c
+    };
+    let (r0, r1, r2) = (row(0), row(1), row(2));
+    Mat3::new(r0.x, r0.y, r0.z, r1.x, r1.y, r1.z, r2.x, r2.y, r2.z)
+}
+
 /// dexp⁻¹_u(w) (see `slung_geometry::dexp_inv`).
 #[inline]
 pub(crate) fn dexp_inv_small(u: &Vec3, w: &Vec3) -> Vec3 {
@@ -132,6 +156,11 @@ mod tests {
                 "{u:?}"
             );
             assert!((exp_so3_small(&u) - exp_so3(&u)).norm() < 6e-16, "{u:?}");
+            let r = exp_so3(&w);
+            assert!(
+                (rotate_small(&r, &u) - r * exp_so3(&u)).norm() < 8e-16,
+                "{u:?}"
+            );
             assert!(
                 (dexp_inv_small(&u, &w) - dexp_inv(&u, &w)).norm() < 4e-16 * (1.0 + w.norm()),
                 "{u:?}"
