@@ -39,21 +39,25 @@ pub(crate) trait So3Maps {
     fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3;
 
     /// A body-trivialised rotation moved by u = scale·k: R = R⁰ exp(û) (Ṙ = RΩ̂).
+    #[inline]
     fn move_rotation(r: &Mat3, k: &Vec3, scale: f64) -> Mat3 {
         r * Self::exp_so3(&(k * scale))
     }
 
     /// A link direction moved by u = scale·k: q = exp(û) q⁰ (q̇ = ω̂q, inertial generator).
+    #[inline]
     fn move_direction(q: &Vec3, k: &Vec3, scale: f64) -> Vec3 {
         Self::exp_s2(&(k * scale), q)
     }
 
     /// u̇ = dexp⁻¹_{−u}(Ω) of a body-trivialised rotation at u = scale·k, Ω its stage rate.
+    #[inline]
     fn rotation_rate(k: &Vec3, scale: f64, omega: &Vec3) -> Vec3 {
         Self::dexp_inv(&(-k * scale), omega)
     }
 
     /// u̇ = dexp⁻¹_u(ω) of a link direction at u = scale·k, ω its stage rate.
+    #[inline]
     fn direction_rate(k: &Vec3, scale: f64, omega: &Vec3) -> Vec3 {
         Self::dexp_inv(&(k * scale), omega)
     }

@@ -47,19 +47,15 @@ const SERIES_LIMIT: f64 = 1e-2;
 const SHORT_SERIES_LIMIT: f64 = 1e-4;
 
 /// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 < SERIES_LIMIT, Horner form (the
-/// coefficients are folded at compile time, so no division is left).
+/// coefficients are folded at compile time, so no division is left); cos θ as 1 − θ²c,
+/// exact in exact arithmetic, so it needs no series of its own.
 #[inline]
 fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
     if t2 < SHORT_SERIES_LIMIT {
-        let a = 1.0 + t2 * (-1.0 / 2.0 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0)));
         let b = 1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0)));
         let c = 1.0 / 2.0 + t2 * (-1.0 / 24.0 + t2 * (1.0 / 720.0 + t2 * (-1.0 / 40320.0)));
-        return (a, b, c);
+        return (1.0 - t2 * c, b, c);
     }
-    let a = 1.0
-        + t2 * (-1.0 / 2.0
-            + t2 * (1.0 / 24.0
-                + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 + t2 * (-1.0 / 3628800.0)))));
     let b = 1.0
         + t2 * (-1.0 / 6.0
             + t2 * (1.0 / 120.0
@@ -68,7 +64,15 @@ fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
         + t2 * (-1.0 / 24.0
             + t2 * (1.0 / 720.0
                 + t2 * (-1.0 / 40320.0 + t2 * (1.0 / 3628800.0 + t2 * (-1.0 / 479001600.0)))));
-    (a, b, c)
+    (1.0 - t2 * c, b, c)
+}
+
+/// The closed forms, out of line: a stage's angle is almost never large, and keeping
+/// their libm calls out of the inlined series keeps the series' registers unspilled.
+#[cold]
+#[inline(never)]
+fn cold<T>(f: impl FnOnce() -> T) -> T {
+    f()
 }
 
 /// exp(û) q (see `slung_geometry::exp_s2`).
@@ -76,7 +80,7 @@ fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
 pub(crate) fn exp_s2_small(u: &Vec3, q: &Vec3) -> Vec3 {
     let t2 = u.norm_squared();
     if t2 >= SERIES_LIMIT {
-        return exp_s2(u, q);
+        return cold(|| exp_s2(u, q));
     }
     let (a, b, c) = rodrigues_coefficients(t2);
     q * a + u.cross(q) * b + u * (u.dot(q) * c)
@@ -102,7 +106,7 @@ pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
 pub(crate) fn rotate_small(r: &Mat3, u: &Vec3) -> Mat3 {
     let t2 = u.norm_squared();
     if t2 >= SERIES_LIMIT {
-        return r * exp_so3(u);
+        return cold(|| r * exp_so3(u));
     }
     let (_, b, c) = rodrigues_coefficients(t2);
     let row = |i: usize| {
@@ -119,7 +123,7 @@ pub(crate) fn rotate_small(r: &Mat3, u: &Vec3) -> Mat3 {
 pub(crate) fn dexp_inv_small(u: &Vec3, w: &Vec3) -> Vec3 {
     let t2 = u.norm_squared();
     if t2 >= SERIES_LIMIT {
-        return dexp_inv(u, w);
+        return cold(|| dexp_inv(u, w));
     }
     // (1 − (θ/2)cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + θ⁸/47900160 + …
     let c = if t2 < SHORT_SERIES_LIMIT {
