@@ -114,7 +114,8 @@ pub(crate) struct AssemblyField {
     pub prepared: Prepared,
     pub disturbance: AssemblyDisturbance,
     solve: Solve,
-    force: Vec<Vec3>,
+    /// Fᵢ of the last solve (`vehicle_forces`), kept for the power.
+    pub force: Vec<Vec3>,
 }
 
 impl AssemblyField {

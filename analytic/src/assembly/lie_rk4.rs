@@ -93,8 +93,8 @@ impl LieGroupState for AssemblyState {
                 *g = tangent;
                 v -= tangent.cross(&l.q) * *length;
             }
-            let force = -c.r.column(2) * inputs[i].f + d.force(i);
-            power += force.dot(&v) + (inputs[i].moment + d.moment(i)).dot(&c.omega);
+            // Fᵢ = −fᵢRᵢe₃ + Δ_xi, as the solve applied it.
+            power += field.force[i].dot(&v) + (inputs[i].moment + d.moment(i)).dot(&c.omega);
         }
         tree.power = power;
         Ok(())
