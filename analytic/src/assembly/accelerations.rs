@@ -114,8 +114,9 @@ pub(crate) struct AssemblyField {
     pub prepared: Prepared,
     pub disturbance: AssemblyDisturbance,
     solve: Solve,
-    /// Fᵢ of the last solve (`vehicle_forces`), kept for the power.
+    /// Fᵢ and Mᵢ + Δ_Ri of the last solve (`vehicle_forces`), kept for the power.
     pub force: Vec<Vec3>,
+    pub moment: Vec<Vec3>,
 }
 
 impl AssemblyField {
@@ -138,6 +139,7 @@ impl AssemblyField {
         };
         Ok(Self {
             force: vec![Vec3::zeros(); prepared.model.carriers.len()],
+            moment: vec![Vec3::zeros(); prepared.model.carriers.len()],
             prepared,
             disturbance,
             solve,
@@ -157,7 +159,13 @@ impl AssemblyField {
         out: &mut Flat,
     ) -> Result<(), PlantError> {
         let p = &self.prepared;
-        vehicle_forces(state, inputs, &self.disturbance, &mut self.force);
+        vehicle_forces(
+            state,
+            inputs,
+            &self.disturbance,
+            &mut self.force,
+            &mut self.moment,
+        );
         let ok = match &mut self.solve {
             Solve::Structured(s) => s.solve(p, state, &self.force, out),
             Solve::Dense(d) => d.solve(p, state, &self.force, out),
@@ -173,8 +181,7 @@ impl AssemblyField {
         vehicle_attitudes(
             p,
             state,
-            inputs,
-            &self.disturbance,
+            &self.moment,
             &mut out.vehicle_angular_acceleration,
         );
         Ok(())

@@ -75,7 +75,6 @@ impl LieGroupState for AssemblyState {
         // one handed back is overwritten by the next solve).
         std::mem::swap(&mut tree.link_omega_dot, &mut flat.link_omega_dot);
         let prepared = &field.prepared;
-        let d = &field.disturbance;
         let mut power = 0.0;
         for (i, c) in state.carriers.iter().enumerate() {
             out.vehicle_r_generator[i] = c.omega;
@@ -94,7 +93,7 @@ impl LieGroupState for AssemblyState {
                 v -= tangent.cross(&l.q) * *length;
             }
             // Fᵢ = −fᵢRᵢe₃ + Δ_xi, as the solve applied it.
-            power += field.force[i].dot(&v) + (inputs[i].moment + d.moment(i)).dot(&c.omega);
+            power += field.force[i].dot(&v) + field.moment[i].dot(&c.omega);
         }
         tree.power = power;
         Ok(())

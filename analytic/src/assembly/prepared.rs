@@ -164,31 +164,33 @@ impl Flat {
 }
 
 /// The applied (non-gravitational) force on each vehicle's point mass, inertial:
-/// Fᵢ = −fᵢRᵢe₃ + Δ_xi (thesis §4.1 thrust, plus the Ch. 3 disturbance per vehicle).
+/// Fᵢ = −fᵢRᵢe₃ + Δ_xi (thesis §4.1 thrust, plus the Ch. 3 disturbance per vehicle), and
+/// the moment on each vehicle, Mᵢ + Δ_Ri, body frame.
 pub(crate) fn vehicle_forces(
     state: &AssemblyState,
     inputs: &[Input],
     d: &AssemblyDisturbance,
-    out: &mut [Vec3],
+    force: &mut [Vec3],
+    moment: &mut [Vec3],
 ) {
     for (i, (c, u)) in state.carriers.iter().zip(inputs).enumerate() {
-        out[i] = -c.r.column(2) * u.f + d.force(i);
+        force[i] = -c.r.column(2) * u.f + d.force(i);
+        moment[i] = u.moment + d.moment(i);
     }
 }
 
 /// The attitude equation of every vehicle, Jᵢ Ω̇ᵢ + Ωᵢ × JᵢΩᵢ = Mᵢ + Δ_Ri (EOMM4 with
 /// the dot that the print lacks). The cable joins the centre of mass, so no cable force
-/// has a moment on the vehicle and this decouples exactly.
+/// has a moment on the vehicle and this decouples exactly. `moment`: Mᵢ + Δ_Ri
+/// ([`vehicle_forces`]).
 pub(crate) fn vehicle_attitudes(
     p: &Prepared,
     state: &AssemblyState,
-    inputs: &[Input],
-    d: &AssemblyDisturbance,
+    moment: &[Vec3],
     out: &mut [Vec3],
 ) {
     for (i, c) in state.carriers.iter().enumerate() {
         let j = &p.model.carriers[i].quadrotor.inertia;
-        let m = inputs[i].moment + d.moment(i);
-        out[i] = p.vehicle_inertia_inv[i] * (m - c.omega.cross(&(j * c.omega)));
+        out[i] = p.vehicle_inertia_inv[i] * (moment[i] - c.omega.cross(&(j * c.omega)));
     }
 }

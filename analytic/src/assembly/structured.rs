@@ -48,6 +48,9 @@ pub(crate) struct Structured {
     u: Vec<f64>,
     /// Per vehicle: w_i,nᵢ = (A⁻¹e_{nᵢ})_nᵢ, kg.
     w_last: Vec<f64>,
+    /// Per vehicle: Ω₀×(Ω₀×ρᵢ), the centripetal part of äᵢ in the body frame (the
+    /// payload system and the back-substitution both need it).
+    centripetal: Vec<Vec3>,
     /// The payload with the last link masses m_i,nᵢ fixed at ρᵢ, as one rigid body about
     /// x₀ (body frame, constant): mass m₀ + Σm_i,nᵢ, first moment c = Σ m_i,nᵢ ρᵢ, inertia
     /// J₀ − Σ m_i,nᵢ ρ̂ᵢ².
@@ -78,6 +81,7 @@ impl Structured {
                 .collect(),
             u: vec![0.0; n],
             w_last: vec![0.0; p.model.carriers.len()],
+            centripetal: vec![Vec3::zeros(); p.model.carriers.len()],
             rigid_mass: p.model.payload.mass + p.model.carriers.iter().map(last_mass).sum::<f64>(),
             rigid_moment: p
                 .model
@@ -147,6 +151,8 @@ impl Structured {
             let n = carrier.cable.len();
             let links = &state.carriers[i].links;
             let rho = carrier.attachment;
+            let centripetal = w0.cross(&w0.cross(&rho));
+            self.centripetal[i] = centripetal;
             if let Some(joints) = &mut self.inertial[i] {
                 // A cable with link inertia: f = σ − M äᵢ (chain_joint_force.rs), in the body
                 // frame with äᵢ = Z[a; Ω̇₀] + Ω₀×(Ω₀×ρᵢ), Z = [I −ρ̂ᵢ]: the wrench
@@ -156,7 +162,7 @@ impl Structured {
                 }
                 let (sigma, m) = joints.payload_force();
                 let m_b = r0.tr_mul(&(m * r0));
-                let f_b = r0.tr_mul(&sigma) - m_b * w0.cross(&w0.cross(&rho));
+                let f_b = r0.tr_mul(&sigma) - m_b * centripetal;
                 let rho_hat = hat(&rho);
                 let m_rho = m_b * rho_hat;
                 let mut block = lhs.fixed_view_mut::<3, 3>(0, 0);
@@ -217,7 +223,7 @@ impl Structured {
             let q_body = r0.transpose() * links[n - 1].q;
             let moment_arm = rho.cross(&q_body);
             let kappa = -w_last;
-            let sigma = -u[n - 1] - kappa * q_body.dot(&w0.cross(&w0.cross(&rho)));
+            let sigma = -u[n - 1] - kappa * q_body.dot(&centripetal);
             let z = Vector6::new(
                 q_body.x,
                 q_body.y,
@@ -252,7 +258,7 @@ impl Structured {
             let n = carrier.cable.len();
             let links = &state.carriers[i].links;
             let rho = carrier.attachment;
-            let att = r0 * (a_body - rho.cross(&w0_dot) + w0.cross(&w0.cross(&rho)));
+            let att = r0 * (a_body - rho.cross(&w0_dot) + self.centripetal[i]);
             if let Some(joints) = &mut self.inertial[i] {
                 joints.accelerations(links, &att, &mut out.link_omega_dot[off..off + n]);
                 continue;
