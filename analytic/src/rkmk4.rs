@@ -156,8 +156,7 @@ impl<S: LieGroupState> Rkmk4<S> {
                 S::to_algebra(kp, scale, out);
             }
         }
-        // u = h/6 (k₁ + 2k₂ + 2k₃ + k₄): the sum combined in place into k[0], the 1/6
-        // folded into the scale of the move (one multiplication, no division per component).
+        // u = h/6 (k₁ + 2k₂ + 2k₃ + k₄), combined in place into k[0].
         let (k0, rest) = self.k.split_at_mut(1);
         let k0 = &mut k0[0];
         let (k1, k2, k3) = (&rest[0], &rest[1], &rest[2]);
@@ -167,13 +166,13 @@ impl<S: LieGroupState> Rkmk4<S> {
             .zip(S::parts(k3))
         {
             for (((a, b), c), d) in a.iter_mut().zip(b).zip(c).zip(d) {
-                *a = *a + (*b + *c) * 2.0 + *d;
+                *a = (*a + (*b + *c) * 2.0 + *d) / 6.0;
             }
         }
         let (p0, p1, p2, p3) = (S::power(k0), S::power(k1), S::power(k2), S::power(k3));
         let work = h * (p0 + 2.0 * (p1 + p2) + p3) / 6.0;
         let t_next = state.time() + h;
-        state.apply(k0, h / 6.0, &mut self.stage);
+        state.apply(k0, h, &mut self.stage);
         std::mem::swap(state, &mut self.stage);
         state.set_time(t_next);
         for l in state.links_mut() {
