@@ -37,9 +37,8 @@ use crate::chain_joint_force::{ChainEnd, JointForceSolver};
 /// Scratch of the structured solve, flat over all links (allocated once).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Structured {
-    /// 1/(the Thomas-eliminated diagonal) of each cable's tension matrix: one division
-    /// per row, the elimination and back-substitution multiply.
-    inv_diag: Vec<f64>,
+    /// Thomas-eliminated diagonal of each cable's tension matrix.
+    diag: Vec<f64>,
     /// Super-diagonal (= sub-diagonal: the matrix is symmetric).
     sup: Vec<f64>,
     /// The diagonal −(1/m_above + 1/m_below) of each row before elimination (constant).
@@ -66,7 +65,7 @@ impl Structured {
     pub fn new(p: &Prepared) -> Self {
         let n = p.link_count();
         Self {
-            inv_diag: vec![0.0; n],
+            diag: vec![0.0; n],
             sup: vec![0.0; n],
             diag0: p
                 .inv_mass_above
@@ -181,7 +180,7 @@ impl Structured {
             let inv_above = &p.inv_mass_above[off..off + n];
             let length = &p.length[off..off + n];
             let diag0 = &self.diag0[off..off + n];
-            let inv_diag = &mut self.inv_diag[off..off + n];
+            let diag = &mut self.diag[off..off + n];
             let sup = &mut self.sup[off..off + n];
             let u = &mut self.u[off..off + n];
             // Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the
@@ -191,7 +190,7 @@ impl Structured {
             // Thomas-eliminated in one pass (sub-diagonal = sup of the row above); the
             // right-hand side e_n of wᵢ is untouched by the elimination, so only its last
             // entry is ever needed, and the back-substitution waits for q·äᵢ (below).
-            let (mut sup_above, mut inv_diag_above, mut u_above) = (0.0, 0.0, 0.0);
+            let (mut sup_above, mut diag_above, mut u_above) = (0.0, 1.0, 0.0);
             for k in 0..n {
                 let q = links[k].q;
                 let mut r = -length[k] * links[k].omega.cross(&q).norm_squared();
@@ -205,15 +204,15 @@ impl Structured {
                 if k == 0 {
                     r += q.dot(&force[i]) * inv_above[0];
                 }
-                let f = sup_above * inv_diag_above;
-                let inv_d = 1.0 / (diag0[k] - f * sup_above);
+                let f = sup_above / diag_above;
+                let d = diag0[k] - f * sup_above;
                 let r = r - f * u_above;
-                (inv_diag[k], sup[k], u[k]) = (inv_d, s_k, r);
-                (sup_above, inv_diag_above, u_above) = (s_k, inv_d, r);
+                (diag[k], sup[k], u[k]) = (d, s_k, r);
+                (sup_above, diag_above, u_above) = (s_k, d, r);
             }
             // Last row: u_n = (A⁻¹rᵢ)_n and w_n = (A⁻¹e_n)_n = 1/d_n.
-            let w_last = inv_diag[n - 1];
-            u[n - 1] *= w_last;
+            let w_last = 1.0 / diag[n - 1];
+            u[n - 1] /= diag[n - 1];
             self.w_last[i] = w_last;
             // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
             // effective mass κᵢ along the last link (κᵢ = −w_n > 0) plus a force. In the
@@ -267,12 +266,12 @@ impl Structured {
             // rest by the Thomas back-substitution of the eliminated rows, in place.
             let links = &links[..n];
             let s = links[n - 1].q.dot(&att);
-            let inv_diag = &self.inv_diag[off..off + n];
+            let diag = &self.diag[off..off + n];
             let sup = &self.sup[off..off + n];
             let tension = &mut self.u[off..off + n];
             tension[n - 1] -= self.w_last[i] * s;
             for k in (0..n - 1).rev() {
-                tension[k] = (tension[k] - sup[k] * tension[k + 1]) * inv_diag[k];
+                tension[k] = (tension[k] - sup[k] * tension[k + 1]) / diag[k];
             }
             let inv_above = &p.inv_mass_above[off..off + n];
             let inv_length = &p.inv_length[off..off + n];
