@@ -32,10 +32,6 @@ impl So3Maps for Series {
     fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
         dexp_inv_small(u, w)
     }
-    #[inline]
-    fn move_rotation(r: &Mat3, k: &Vec3, scale: f64) -> Mat3 {
-        rotate_small(r, &(k * scale))
-    }
 }
 
 /// θ² below which the series are used.
@@ -47,15 +43,19 @@ const SERIES_LIMIT: f64 = 1e-2;
 const SHORT_SERIES_LIMIT: f64 = 1e-4;
 
 /// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 < SERIES_LIMIT, Horner form (the
-/// coefficients are folded at compile time, so no division is left); cos θ as 1 − θ²c,
-/// exact in exact arithmetic, so it needs no series of its own.
+/// coefficients are folded at compile time, so no division is left).
 #[inline]
 fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
     if t2 < SHORT_SERIES_LIMIT {
+        let a = 1.0 + t2 * (-1.0 / 2.0 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0)));
         let b = 1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0)));
         let c = 1.0 / 2.0 + t2 * (-1.0 / 24.0 + t2 * (1.0 / 720.0 + t2 * (-1.0 / 40320.0)));
-        return (1.0 - t2 * c, b, c);
+        return (a, b, c);
     }
+    let a = 1.0
+        + t2 * (-1.0 / 2.0
+            + t2 * (1.0 / 24.0
+                + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 + t2 * (-1.0 / 3628800.0)))));
     let b = 1.0
         + t2 * (-1.0 / 6.0
             + t2 * (1.0 / 120.0
@@ -64,7 +64,7 @@ fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
         + t2 * (-1.0 / 24.0
             + t2 * (1.0 / 720.0
                 + t2 * (-1.0 / 40320.0 + t2 * (1.0 / 3628800.0 + t2 * (-1.0 / 479001600.0)))));
-    (1.0 - t2 * c, b, c)
+    (a, b, c)
 }
 
 /// The closed forms, out of line: a stage's angle is almost never large, and keeping
@@ -91,31 +91,11 @@ pub(crate) fn exp_s2_small(u: &Vec3, q: &Vec3) -> Vec3 {
 pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
     let t2 = x.norm_squared();
     if t2 >= SERIES_LIMIT {
-        return exp_so3(x);
+        return cold(|| exp_so3(x));
     }
     let (_, b, c) = rodrigues_coefficients(t2);
     let h = hat(x);
     Mat3::identity() + h * b + h * h * c
-}
-
-/// R exp(û), without forming exp(û): R exp(û) = R + b Rû + c (Rû)û (Rodrigues), and
-/// row i of Rû is (rᵢ × u)ᵀ (rᵢ·(u × v) = (rᵢ × u)·v), so each row of the product is
-/// rᵢ + b (rᵢ × u) + c (rᵢ × u) × u: two cross products per row instead of û², exp(û)
-/// and a 3×3 product.
-#[inline]
-pub(crate) fn rotate_small(r: &Mat3, u: &Vec3) -> Mat3 {
-    let t2 = u.norm_squared();
-    if t2 >= SERIES_LIMIT {
-        return cold(|| r * exp_so3(u));
-    }
-    let (_, b, c) = rodrigues_coefficients(t2);
-    let row = |i: usize| {
-        let ri = Vec3::new(r[(i, 0)], r[(i, 1)], r[(i, 2)]);
-        let ru = ri.cross(u);
-        ri + ru * b + ru.cross(u) * c
-    };
-    let (r0, r1, r2) = (row(0), row(1), row(2));
-    Mat3::new(r0.x, r0.y, r0.z, r1.x, r1.y, r1.z, r2.x, r2.y, r2.z)
 }
 
 /// dexp⁻¹_u(w) (see `slung_geometry::dexp_inv`).
@@ -160,11 +140,6 @@ mod tests {
                 "{u:?}"
             );
             assert!((exp_so3_small(&u) - exp_so3(&u)).norm() < 6e-16, "{u:?}");
-            let r = exp_so3(&w);
-            assert!(
-                (rotate_small(&r, &u) - r * exp_so3(&u)).norm() < 8e-16,
-                "{u:?}"
-            );
             assert!(
                 (dexp_inv_small(&u, &w) - dexp_inv(&u, &w)).norm() < 4e-16 * (1.0 + w.norm()),
                 "{u:?}"

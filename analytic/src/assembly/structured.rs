@@ -262,16 +262,22 @@ impl Structured {
                 joints.accelerations(links, &att, &mut out.link_omega_dot[off..off + n]);
                 continue;
             }
-            // The tensions Tᵢ = A⁻¹(rᵢ − e_n s), s = q_n·äᵢ: the last from uᵢ − wᵢ s, the
-            // rest by the Thomas back-substitution of the eliminated rows, in place.
+            // The tensions Tᵢ = uᵢ − wᵢ s, s = q_n·äᵢ, uᵢ = A⁻¹rᵢ and wᵢ = A⁻¹e_n by the
+            // Thomas back-substitution of the eliminated rows, in place.
             let links = &links[..n];
             let s = links[n - 1].q.dot(&att);
             let diag = &self.diag[off..off + n];
             let sup = &self.sup[off..off + n];
             let tension = &mut self.u[off..off + n];
-            tension[n - 1] -= self.w_last[i] * s;
+            // Back-substituted as uᵢ and wᵢ separately, then combined row by row (the
+            // same operations as solving for both before the payload system).
+            let (mut u_below, mut w_below) = (tension[n - 1], self.w_last[i]);
+            tension[n - 1] = u_below - w_below * s;
             for k in (0..n - 1).rev() {
-                tension[k] = (tension[k] - sup[k] * tension[k + 1]) / diag[k];
+                let u_k = (tension[k] - sup[k] * u_below) / diag[k];
+                let w_k = -sup[k] * w_below / diag[k];
+                tension[k] = u_k - w_k * s;
+                (u_below, w_below) = (u_k, w_k);
             }
             let inv_above = &p.inv_mass_above[off..off + n];
             let inv_length = &p.inv_length[off..off + n];
