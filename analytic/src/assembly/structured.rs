@@ -304,14 +304,20 @@ impl Structured {
 /// Why not nalgebra's: its generic Cholesky and triangular solves were ~8 % of an
 /// assembly step; at this size the loop overhead dominates. Index loops, because they
 /// spell the factorisation formulas Lⱼⱼ² = Aⱼⱼ − Σₖ Lⱼₖ², Lᵢⱼ = (Aᵢⱼ − Σₖ LᵢₖLⱼₖ)/Lⱼⱼ.
+/// Every loop runs over the full 0..6 with the triangle as a guard: constant trip counts,
+/// so the compiler unrolls them completely (triangular bounds it left as loops, half of
+/// this function's instructions); the guarded-off terms are never evaluated, so the
+/// arithmetic is exactly that of the triangular loops.
 #[allow(clippy::needless_range_loop)]
 fn solve_spd6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
     let mut l = [[0.0f64; 6]; 6];
     let mut inv_diag = [0.0f64; 6];
     for j in 0..6 {
         let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= l[j][k] * l[j][k];
+        for k in 0..6 {
+            if k < j {
+                d -= l[j][k] * l[j][k];
+            }
         }
         if !(d > 0.0 && d.is_finite()) {
             return None;
@@ -319,27 +325,35 @@ fn solve_spd6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
         let dj = d.sqrt();
         l[j][j] = dj;
         inv_diag[j] = 1.0 / dj;
-        for i in j + 1..6 {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
+        for i in 0..6 {
+            if i > j {
+                let mut s = a[(i, j)];
+                for k in 0..6 {
+                    if k < j {
+                        s -= l[i][k] * l[j][k];
+                    }
+                }
+                l[i][j] = s * inv_diag[j];
             }
-            l[i][j] = s * inv_diag[j];
         }
     }
     let mut y = [0.0f64; 6];
     for i in 0..6 {
         let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
+        for k in 0..6 {
+            if k < i {
+                s -= l[i][k] * y[k];
+            }
         }
         y[i] = s * inv_diag[i];
     }
     let mut x = Vector6::zeros();
     for i in (0..6).rev() {
         let mut s = y[i];
-        for k in i + 1..6 {
-            s -= l[k][i] * x[k];
+        for k in 0..6 {
+            if k > i {
+                s -= l[k][i] * x[k];
+            }
         }
         x[i] = s * inv_diag[i];
     }
