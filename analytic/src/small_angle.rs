@@ -67,12 +67,20 @@ fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
     (a, b, c)
 }
 
+/// The closed forms, out of line: a stage's angle is almost never large, and keeping
+/// their libm calls out of the inlined series keeps the series' registers unspilled.
+#[cold]
+#[inline(never)]
+fn cold<T>(f: impl FnOnce() -> T) -> T {
+    f()
+}
+
 /// exp(û) q (see `slung_geometry::exp_s2`).
 #[inline]
 pub(crate) fn exp_s2_small(u: &Vec3, q: &Vec3) -> Vec3 {
     let t2 = u.norm_squared();
     if t2 >= SERIES_LIMIT {
-        return exp_s2(u, q);
+        return cold(|| exp_s2(u, q));
     }
     let (a, b, c) = rodrigues_coefficients(t2);
     q * a + u.cross(q) * b + u * (u.dot(q) * c)
@@ -83,7 +91,7 @@ pub(crate) fn exp_s2_small(u: &Vec3, q: &Vec3) -> Vec3 {
 pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
     let t2 = x.norm_squared();
     if t2 >= SERIES_LIMIT {
-        return exp_so3(x);
+        return cold(|| exp_so3(x));
     }
     let (_, b, c) = rodrigues_coefficients(t2);
     let h = hat(x);
@@ -95,7 +103,7 @@ pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
 pub(crate) fn dexp_inv_small(u: &Vec3, w: &Vec3) -> Vec3 {
     let t2 = u.norm_squared();
     if t2 >= SERIES_LIMIT {
-        return dexp_inv(u, w);
+        return cold(|| dexp_inv(u, w));
     }
     // (1 − (θ/2)cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + θ⁸/47900160 + …
     let c = if t2 < SHORT_SERIES_LIMIT {

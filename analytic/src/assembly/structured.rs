@@ -41,10 +41,15 @@ pub(crate) struct Structured {
     diag: Vec<f64>,
     /// Super-diagonal (= sub-diagonal: the matrix is symmetric).
     sup: Vec<f64>,
-    /// uᵢ = A⁻¹rᵢ, N.
+    /// The diagonal −(1/m_above + 1/m_below) of each row before elimination (constant).
+    diag0: Vec<f64>,
+    /// The eliminated right-hand side rᵢ, then the tensions Tᵢ, N.
     u: Vec<f64>,
-    /// wᵢ = A⁻¹e_{nᵢ}, kg.
-    w: Vec<f64>,
+    /// Per vehicle: w_i,nᵢ = (A⁻¹e_{nᵢ})_nᵢ, kg.
+    w_last: Vec<f64>,
+    /// Per vehicle: Ω₀×(Ω₀×ρᵢ), the centripetal part of äᵢ in the body frame (the
+    /// payload system and the back-substitution both need it).
+    centripetal: Vec<Vec3>,
     /// The payload with the last link masses m_i,nᵢ fixed at ρᵢ, as one rigid body about
     /// x₀ (body frame, constant): mass m₀ + Σm_i,nᵢ, first moment c = Σ m_i,nᵢ ρᵢ, inertia
     /// J₀ − Σ m_i,nᵢ ρ̂ᵢ².
@@ -62,8 +67,20 @@ impl Structured {
         Self {
             diag: vec![0.0; n],
             sup: vec![0.0; n],
+            diag0: p
+                .inv_mass_above
+                .iter()
+                .enumerate()
+                .map(|(g, inv)| {
+                    // The point below link g is the one above link g + 1, except at the
+                    // attachment (its acceleration is kinematic).
+                    let last = p.offsets.contains(&(g + 1));
+                    -(inv + if last { 0.0 } else { p.inv_mass_above[g + 1] })
+                })
+                .collect(),
             u: vec![0.0; n],
-            w: vec![0.0; n],
+            w_last: vec![0.0; p.model.carriers.len()],
+            centripetal: vec![Vec3::zeros(); p.model.carriers.len()],
             rigid_mass: p.model.payload.mass + p.model.carriers.iter().map(last_mass).sum::<f64>(),
             rigid_moment: p
                 .model
@@ -133,6 +150,8 @@ impl Structured {
             let n = carrier.cable.len();
             let links = &state.carriers[i].links;
             let rho = carrier.attachment;
+            let centripetal = w0.cross(&w0.cross(&rho));
+            self.centripetal[i] = centripetal;
             if let Some(joints) = &mut self.inertial[i] {
                 // A cable with link inertia: f = σ − M äᵢ (chain_joint_force.rs), in the body
                 // frame with äᵢ = Z[a; Ω̇₀] + Ω₀×(Ω₀×ρᵢ), Z = [I −ρ̂ᵢ]: the wrench
@@ -141,8 +160,8 @@ impl Structured {
                     return false;
                 }
                 let (sigma, m) = joints.payload_force();
-                let m_b = r0.transpose() * m * r0;
-                let f_b = r0.transpose() * sigma - m_b * w0.cross(&w0.cross(&rho));
+                let m_b = r0.tr_mul(&(m * r0));
+                let f_b = r0.tr_mul(&sigma) - m_b * centripetal;
                 let rho_hat = hat(&rho);
                 let m_rho = m_b * rho_hat;
                 let mut block = lhs.fixed_view_mut::<3, 3>(0, 0);
@@ -157,49 +176,44 @@ impl Structured {
                 ang += rho.cross(&f_b);
                 continue;
             }
+            let links = &links[..n];
             let inv_above = &p.inv_mass_above[off..off + n];
             let length = &p.length[off..off + n];
+            let diag0 = &self.diag0[off..off + n];
             let diag = &mut self.diag[off..off + n];
             let sup = &mut self.sup[off..off + n];
             let u = &mut self.u[off..off + n];
-            let w = &mut self.w[off..off + n];
             // Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the
             // attachment, whose acceleration is not an unknown of this system). The
-            // 1/m of the point below row k is the 1/m above row k+1.
+            // diagonal −(1/m_above + 1/m_below) is the model's (`diag0`); the
+            // super-diagonal q_k·q_k+1/m_below is the state's. Each row is assembled and
+            // Thomas-eliminated in one pass (sub-diagonal = sup of the row above); the
+            // right-hand side e_n of wᵢ is untouched by the elimination, so only its last
+            // entry is ever needed, and the back-substitution waits for q·äᵢ (below).
+            let (mut sup_above, mut diag_above, mut u_above) = (0.0, 1.0, 0.0);
             for k in 0..n {
                 let q = links[k].q;
-                let w2 = links[k].omega.cross(&q).norm_squared();
-                let mut r = -length[k] * w2;
-                if k + 1 < n {
-                    let inv_below = inv_above[k + 1];
-                    diag[k] = -(inv_above[k] + inv_below);
-                    sup[k] = q.dot(&links[k + 1].q) * inv_below;
+                let mut r = -length[k] * links[k].omega.cross(&q).norm_squared();
+                let s_k = if k + 1 < n {
+                    q.dot(&links[k + 1].q) * inv_above[k + 1]
                 } else {
-                    diag[k] = -inv_above[k];
-                    sup[k] = 0.0;
                     // Gravity on the attachment side does not cancel: äᵢ is kinematic.
                     r += q.z * GRAVITY;
-                }
+                    0.0
+                };
                 if k == 0 {
                     r += q.dot(&force[i]) * inv_above[0];
                 }
-                u[k] = r;
-                w[k] = 0.0;
+                let f = sup_above / diag_above;
+                let d = diag0[k] - f * sup_above;
+                let r = r - f * u_above;
+                (diag[k], sup[k], u[k]) = (d, s_k, r);
+                (sup_above, diag_above, u_above) = (s_k, d, r);
             }
-            w[n - 1] = 1.0;
-            // Thomas forward elimination (sub-diagonal = sup of the row above); the unit
-            // right-hand side e_n is untouched by it.
-            for k in 1..n {
-                let f = sup[k - 1] / diag[k - 1];
-                diag[k] -= f * sup[k - 1];
-                u[k] -= f * u[k - 1];
-            }
+            // Last row: u_n = (A⁻¹rᵢ)_n and w_n = (A⁻¹e_n)_n = 1/d_n.
+            let w_last = 1.0 / diag[n - 1];
             u[n - 1] /= diag[n - 1];
-            w[n - 1] /= diag[n - 1];
-            for k in (0..n - 1).rev() {
-                u[k] = (u[k] - sup[k] * u[k + 1]) / diag[k];
-                w[k] = -sup[k] * w[k + 1] / diag[k];
-            }
+            self.w_last[i] = w_last;
             // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
             // effective mass κᵢ along the last link (κᵢ = −w_n > 0) plus a force. In the
             // body frame, with äᵢ = a − ρ̂ᵢΩ̇₀ + Ω₀×(Ω₀×ρᵢ), its wrench about x₀ is
@@ -207,8 +221,8 @@ impl Structured {
             // link's line), σᵢ = −u_n − κᵢ q·(Ω₀×(Ω₀×ρᵢ)): a rank-one update.
             let q_body = r0.transpose() * links[n - 1].q;
             let moment_arm = rho.cross(&q_body);
-            let kappa = -w[n - 1];
-            let sigma = -u[n - 1] - kappa * q_body.dot(&w0.cross(&w0.cross(&rho)));
+            let kappa = -w_last;
+            let sigma = -u[n - 1] - kappa * q_body.dot(&centripetal);
             let z = Vector6::new(
                 q_body.x,
                 q_body.y,
@@ -217,7 +231,13 @@ impl Structured {
                 moment_arm.y,
                 moment_arm.z,
             );
-            lhs.ger(kappa, &z, &z, 1.0);
+            // Only the lower triangle: solve_spd6 reads no more.
+            for j in 0..6 {
+                let kz = kappa * z[j];
+                for i in j..6 {
+                    lhs[(i, j)] += kz * z[i];
+                }
+            }
             lin += q_body * sigma;
             ang += moment_arm * sigma;
         }
@@ -237,28 +257,40 @@ impl Structured {
             let n = carrier.cable.len();
             let links = &state.carriers[i].links;
             let rho = carrier.attachment;
-            let att = r0 * (a_body - rho.cross(&w0_dot) + w0.cross(&w0.cross(&rho)));
+            let att = r0 * (a_body - rho.cross(&w0_dot) + self.centripetal[i]);
             if let Some(joints) = &mut self.inertial[i] {
                 joints.accelerations(links, &att, &mut out.link_omega_dot[off..off + n]);
                 continue;
             }
+            // The tensions Tᵢ = uᵢ − wᵢ s, s = q_n·äᵢ, uᵢ = A⁻¹rᵢ and wᵢ = A⁻¹e_n by the
+            // Thomas back-substitution of the eliminated rows, in place.
+            let links = &links[..n];
             let s = links[n - 1].q.dot(&att);
+            let diag = &self.diag[off..off + n];
+            let sup = &self.sup[off..off + n];
+            let tension = &mut self.u[off..off + n];
+            // Back-substituted as uᵢ and wᵢ separately, then combined row by row (the
+            // same operations as solving for both before the payload system).
+            let (mut u_below, mut w_below) = (tension[n - 1], self.w_last[i]);
+            tension[n - 1] = u_below - w_below * s;
+            for k in (0..n - 1).rev() {
+                let u_k = (tension[k] - sup[k] * u_below) / diag[k];
+                let w_k = -sup[k] * w_below / diag[k];
+                tension[k] = u_k - w_k * s;
+                (u_below, w_below) = (u_k, w_k);
+            }
             let inv_above = &p.inv_mass_above[off..off + n];
             let inv_length = &p.inv_length[off..off + n];
-            let tension = |k: usize| self.u[off + k] - self.w[off + k] * s;
-            let mut t_k = tension(0);
-            let mut above = ge3 + (force[i] + links[0].q * t_k) * inv_above[0];
+            let omega_dot = &mut out.link_omega_dot[off..off + n];
+            let mut above = ge3 + (force[i] + links[0].q * tension[0]) * inv_above[0];
             for k in 0..n {
                 let q = links[k].q;
                 let below = if k + 1 < n {
-                    let t_next = tension(k + 1);
-                    let acc = ge3 + (links[k + 1].q * t_next - q * t_k) * inv_above[k + 1];
-                    t_k = t_next;
-                    acc
+                    ge3 + (links[k + 1].q * tension[k + 1] - q * tension[k]) * inv_above[k + 1]
                 } else {
                     att
                 };
-                out.link_omega_dot[off + k] = q.cross(&(below - above)) * inv_length[k];
+                omega_dot[k] = q.cross(&(below - above)) * inv_length[k];
                 above = below;
             }
         }
@@ -272,14 +304,20 @@ impl Structured {
 /// Why not nalgebra's: its generic Cholesky and triangular solves were ~8 % of an
 /// assembly step; at this size the loop overhead dominates. Index loops, because they
 /// spell the factorisation formulas Lⱼⱼ² = Aⱼⱼ − Σₖ Lⱼₖ², Lᵢⱼ = (Aᵢⱼ − Σₖ LᵢₖLⱼₖ)/Lⱼⱼ.
+/// Every loop runs over the full 0..6 with the triangle as a guard: constant trip counts,
+/// so the compiler unrolls them completely (triangular bounds it left as loops, half of
+/// this function's instructions); the guarded-off terms are never evaluated, so the
+/// arithmetic is exactly that of the triangular loops.
 #[allow(clippy::needless_range_loop)]
 fn solve_spd6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
     let mut l = [[0.0f64; 6]; 6];
     let mut inv_diag = [0.0f64; 6];
     for j in 0..6 {
         let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= l[j][k] * l[j][k];
+        for k in 0..6 {
+            if k < j {
+                d -= l[j][k] * l[j][k];
+            }
         }
         if !(d > 0.0 && d.is_finite()) {
             return None;
@@ -287,27 +325,35 @@ fn solve_spd6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
         let dj = d.sqrt();
         l[j][j] = dj;
         inv_diag[j] = 1.0 / dj;
-        for i in j + 1..6 {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
+        for i in 0..6 {
+            if i > j {
+                let mut s = a[(i, j)];
+                for k in 0..6 {
+                    if k < j {
+                        s -= l[i][k] * l[j][k];
+                    }
+                }
+                l[i][j] = s * inv_diag[j];
             }
-            l[i][j] = s * inv_diag[j];
         }
     }
     let mut y = [0.0f64; 6];
     for i in 0..6 {
         let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
+        for k in 0..6 {
+            if k < i {
+                s -= l[i][k] * y[k];
+            }
         }
         y[i] = s * inv_diag[i];
     }
     let mut x = Vector6::zeros();
     for i in (0..6).rev() {
         let mut s = y[i];
-        for k in i + 1..6 {
-            s -= l[k][i] * x[k];
+        for k in 0..6 {
+            if k > i {
+                s -= l[k][i] * x[k];
+            }
         }
         x[i] = s * inv_diag[i];
     }
