@@ -8,7 +8,8 @@
 //! from linear the cost is.
 //!
 //! `cargo bench -p slung-analytic --bench scaling` prints the table;
-//! `… -- --out DIR` also writes DIR/scaling.csv and DIR/scaling.svg.
+//! `… -- --out DIR` also writes DIR/scaling.csv and DIR/scaling.svg (cargo runs a bench
+//! in its package's directory: give DIR as an absolute path).
 
 mod models;
 
@@ -22,9 +23,9 @@ use slung_analytic::Solver;
 use slung_plant::{Input, Plant};
 
 /// Repetitions of each measurement; the fastest counts.
-const REPEATS: usize = 7;
+const REPEATS: usize = 9;
 /// Simulated time per repetition, s (at least 50 steps).
-const SPAN: f64 = 0.2;
+const SPAN: f64 = 2.0;
 
 /// One measured point: the system size and µs per 1 ms step.
 #[derive(Clone, Copy, Debug)]
