@@ -6,16 +6,15 @@
 //!   minimal generalised speeds are two different eliminations of the same mechanics; on
 //!   random assemblies (1–4 vehicles, 1–6 links each, random masses, lengths, attachments,
 //!   attitudes, rates, thrusts, moments, disturbances) they agree to ≤ 1e-10 relative
-//!   (observed ~1e-14: round-off).
+//!   (observed ~1e-14: round-off); also with link inertia on some cables
+//!   (j = m l²·10^(−3…0)), which the structured solve takes through the joint-force
+//!   solve of `chain_joint_force.rs`, and on two cables of 100 strongly bent links.
 //! * `corrected_matrix_form_equals_the_solves`: N Ẍ = P assembled term by term from
 //!   Prop. 4.1 with the three corrections of docs/derivation-ch4.md §7 (coefficient
 //!   M₀,ᵢ,min(j,k) in N_qqi, the row's q̂_ij² on the off-diagonal blocks, l_ij in the
 //!   ‖q̇‖² term of P_ij), solved by LU, and converted by ω̇ = q × q̈.
 //! * `printed_n_is_singular_for_two_or_more_links`: the smallest singular value of the
 //!   printed N relative to its largest, per cable length.
-//! * `structured_equals_dense_with_link_inertia`: the same with link inertia on some
-//!   cables (j = m l²·10^(−3…0)), which the structured solve takes through the banded
-//!   KKT solve of `chain_kkt.rs`.
 //! * `link_inertia_is_a_smooth_perturbation_of_the_point_mass_model`: the dense solve
 //!   with link inertia j tends linearly to the point-mass solve as j → 0 (relative gap
 //!   4.8e-6, 4.8e-5, 4.8e-4 at j = 1e-9, 1e-8, 1e-7 kg m² on the box, ≈ j/(m l²)).
@@ -143,8 +142,13 @@ proptest! {
     fn structured_equals_dense(
         seed in 0usize..1_000_000,
         links in prop::collection::vec(1usize..=6, 1..=4),
+        inertia in any::<bool>(),
     ) {
+        // With link inertia on some cables, those take the joint-force solve
+        // (chain_joint_force.rs) inside the structured solve; the dense solve carries the
+        // inertia in its mass matrix.
         let (model, state, inputs, d) = random_case(seed, links.len(), &links);
+        let model = if inertia { with_link_inertia(model, seed) } else { model };
         let a = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Structured).unwrap();
         let b = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Dense).unwrap();
         let gap = relative_gap(&a, &b);
@@ -157,12 +161,18 @@ proptest! {
     }
 }
 
-#[test]
-fn structured_equals_dense_worst_case_is_round_off() {
+/// The worst relative gap between the structured and the dense solve over 300 random
+/// assemblies, with link inertia on some cables or none.
+fn worst_structured_vs_dense(inertia: bool) -> f64 {
     let mut worst: f64 = 0.0;
     for seed in 0..300 {
         let links: Vec<usize> = (0..1 + seed % 4).map(|i| 1 + (seed + 3 * i) % 6).collect();
         let (model, state, inputs, d) = random_case(seed, links.len(), &links);
+        let model = if inertia {
+            with_link_inertia(model, seed)
+        } else {
+            model
+        };
         let a =
             assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Structured)
                 .unwrap();
@@ -170,8 +180,22 @@ fn structured_equals_dense_worst_case_is_round_off() {
             .unwrap();
         worst = worst.max(relative_gap(&a, &b));
     }
-    eprintln!("structured vs dense, 300 random assemblies: worst relative gap {worst:.3e}");
-    assert!(worst < 1e-12, "worst relative gap {worst:.3e}");
+    worst
+}
+
+#[test]
+fn structured_equals_dense_worst_case_is_round_off() {
+    for inertia in [false, true] {
+        let worst = worst_structured_vs_dense(inertia);
+        eprintln!(
+            "structured vs dense, 300 random assemblies (link inertia on some cables: \
+             {inertia}): worst relative gap {worst:.3e}"
+        );
+        assert!(
+            worst < 1e-12,
+            "link inertia {inertia}: worst relative gap {worst:.3e}"
+        );
+    }
 }
 
 /// `model` with link inertia on some cables: cable i keeps point masses when
@@ -187,42 +211,6 @@ fn with_link_inertia(mut model: PayloadAssembly, seed: usize) -> PayloadAssembly
         }
     }
     model
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
-    #[test]
-    fn structured_equals_dense_with_link_inertia(
-        seed in 0usize..1_000_000,
-        links in prop::collection::vec(1usize..=6, 1..=4),
-    ) {
-        // Cables with inertia take the joint-force solve (chain_kkt.rs) inside the
-        // structured solve; the dense solve carries the inertia in its mass matrix.
-        let (model, state, inputs, d) = random_case(seed, links.len(), &links);
-        let model = with_link_inertia(model, seed);
-        let a = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Structured).unwrap();
-        let b = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Dense).unwrap();
-        let gap = relative_gap(&a, &b);
-        prop_assert!(gap < 1e-10, "relative gap {gap:.3e}");
-    }
-}
-
-#[test]
-fn structured_equals_dense_with_link_inertia_worst_case_is_round_off() {
-    let mut worst: f64 = 0.0;
-    for seed in 0..300 {
-        let links: Vec<usize> = (0..1 + seed % 4).map(|i| 1 + (seed + 3 * i) % 6).collect();
-        let (model, state, inputs, d) = random_case(seed, links.len(), &links);
-        let model = with_link_inertia(model, seed);
-        let a =
-            assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Structured)
-                .unwrap();
-        let b = assembly_accelerations_with(&model, &state, &inputs, &d, AssemblySolver::Dense)
-            .unwrap();
-        worst = worst.max(relative_gap(&a, &b));
-    }
-    eprintln!("structured (joint-force cables) vs dense, 300 random assemblies with link inertia: worst relative gap {worst:.3e}");
-    assert!(worst < 1e-12, "worst relative gap {worst:.3e}");
 }
 
 #[test]

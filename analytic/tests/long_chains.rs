@@ -1,6 +1,6 @@
 //! The O(n) solves on long, strongly bent chains of light links (n = 50 … 200), where the
 //! articulated recursion that the joint-force solve replaced lost 18 N of momentum at
-//! n = 100: for point masses (tension solve) and for links with inertia (banded KKT
+//! n = 100: for point masses (tension solve) and for links with inertia (joint-force
 //! solve), against the thesis' dense ELwm solve, against an independent Cartesian
 //! derivation (Lagrange multipliers eliminated through K⁻¹, written here), and against
 //! Newton's law for the whole chain.

@@ -189,6 +189,18 @@ fn parquet_row_groups_join_in_order() {
     }
 }
 
+/// Rows of a time column k and the doubles of the given bit patterns.
+fn bit_rows(bits: &[Vec<u64>]) -> Vec<Vec<f64>> {
+    bits.iter()
+        .enumerate()
+        .map(|(k, b)| {
+            let mut r = vec![k as f64];
+            r.extend(b.iter().map(|b| f64::from_bits(*b)));
+            r
+        })
+        .collect()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -219,15 +231,7 @@ proptest! {
         bits in prop::collection::vec(prop::collection::vec(any::<u64>(), 9), 1..300)
     ) {
         // Every f64 there is: subnormals, NaNs with any payload and sign, ±inf.
-        let rows: Vec<Vec<f64>> = bits
-            .iter()
-            .enumerate()
-            .map(|(k, b)| {
-                let mut r = vec![k as f64];
-                r.extend(b.iter().map(|b| f64::from_bits(*b)));
-                r
-            })
-            .collect();
+        let rows = bit_rows(&bits);
         let back = round_trip(&rows);
         prop_assert_eq!(back.len(), rows.len());
         for (a, b) in rows.iter().zip(&back) {
@@ -242,15 +246,7 @@ proptest! {
         bits in prop::collection::vec(prop::collection::vec(any::<u64>(), 9), 1..700)
     ) {
         // Parquet keeps the bits themselves, NaN payloads included.
-        let rows: Vec<Vec<f64>> = bits
-            .iter()
-            .enumerate()
-            .map(|(k, b)| {
-                let mut r = vec![k as f64];
-                r.extend(b.iter().map(|b| f64::from_bits(*b)));
-                r
-            })
-            .collect();
+        let rows = bit_rows(&bits);
         let back = parquet_round_trip(&rows);
         prop_assert_eq!(back.len(), rows.len());
         for (a, b) in rows.iter().zip(&back) {
