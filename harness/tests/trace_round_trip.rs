@@ -124,10 +124,10 @@ fn same_bits(a: f64, b: f64) -> bool {
     (a.is_nan() && b.is_nan()) || a.to_bits() == b.to_bits()
 }
 
-#[test]
-fn special_values_read_back_exactly() {
-    // More rows than one block of the writer thread, so that blocks join correctly.
-    let rows: Vec<Vec<f64>> = (0..600)
+/// 600 rows (more than one block of the writer thread, so that blocks join correctly)
+/// of the special values, with alternating signs.
+fn special_rows() -> Vec<Vec<f64>> {
+    (0..600)
         .map(|k| {
             let mut r = vec![k as f64 * 1e-3];
             r.extend(
@@ -137,7 +137,12 @@ fn special_values_read_back_exactly() {
             );
             r
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn special_values_read_back_exactly() {
+    let rows = special_rows();
     let back = round_trip(&rows);
     assert_eq!(back.len(), rows.len());
     for (a, b) in rows.iter().zip(&back) {
@@ -150,17 +155,7 @@ fn special_values_read_back_exactly() {
 
 #[test]
 fn special_values_read_back_exactly_from_parquet() {
-    let rows: Vec<Vec<f64>> = (0..600)
-        .map(|k| {
-            let mut r = vec![k as f64 * 1e-3];
-            r.extend(
-                SPECIAL
-                    .iter()
-                    .map(|v| v * if k % 2 == 0 { 1.0 } else { -1.0 }),
-            );
-            r
-        })
-        .collect();
+    let rows = special_rows();
     let back = parquet_round_trip(&rows);
     assert_eq!(back.len(), rows.len());
     for (a, b) in rows.iter().zip(&back) {
