@@ -131,15 +131,15 @@ impl JointForceSolver {
             } else {
                 (self.inv_mass[k] + inv_above, self.inv_mass[k])
             };
-            // The rod's equations with the transverse pair scaled by s = μ/(μβ + 1), so
-            // that the diagonal block is −μI in qₖ's frame: B = qqᵀ + sβP⊥, and sP⊥ in
-            // place of P⊥ (same solution; without it the 3×3 inverses mix rows of size μ
-            // and 1, and round-off grew as μ·n: 2e-12 relative at n = 100).
+            // The rod's equations with the transverse pair scaled by s = μ/(μβ + 1):
+            // B = qqᵀ + sβP⊥ and sP⊥ in place of P⊥ (same solution), so that the
+            // diagonal block −(μB + sP⊥) = −(μqqᵀ + s(μβ + 1)P⊥) is exactly −μI; without
+            // the scaling the 3×3 inverses mixed rows of size μ and 1, and round-off grew
+            // as μ·n (2e-12 relative at n = 100).
             let beta = self.beta[k - 1];
             let scale = mu / (mu * beta + 1.0);
             let qqt = q * q.transpose();
-            let perp = (Matrix3::identity() - qqt) * scale;
-            let b = qqt + perp * beta;
+            let b = qqt + (Matrix3::identity() - qqt) * (scale * beta);
             // ρₖ: −F/m₀ in the first row; −g e₃ − F'/mₙ₋₁ in an attached last row (ä
             // apart); gravity cancels elsewhere.
             let mut rho = if k == 1 {
@@ -152,7 +152,7 @@ impl JointForceSolver {
             }
             let c = -self.length[k - 1] * l.omega.cross(&q).norm_squared();
             let lower = b * inv_above; // the block of Jₖ₋₁
-            let diag = -(b * mu + perp) - lower * x_above;
+            let diag = Matrix3::from_diagonal_element(-mu) - lower * x_above;
             let rhs = q * c - b * rho - lower * y_above;
             let inv = diag.try_inverse().ok_or(Singular)?;
             let upper = b * inv_below; // the block of Jₖ₊₁ (zero in a last row)
