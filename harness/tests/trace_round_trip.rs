@@ -124,6 +124,36 @@ fn same_bits(a: f64, b: f64) -> bool {
     (a.is_nan() && b.is_nan()) || a.to_bits() == b.to_bits()
 }
 
+/// Exactly the same bits, NaN payloads included (what Parquet keeps).
+fn identical_bits(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits()
+}
+
+/// The first place where `back` differs from `rows` under `same`, as a message; None
+/// when every row came back whole.
+fn first_difference(
+    rows: &[Vec<f64>],
+    back: &[Vec<f64>],
+    same: fn(f64, f64) -> bool,
+) -> Option<String> {
+    if back.len() != rows.len() {
+        return Some(format!("{} rows came back as {}", rows.len(), back.len()));
+    }
+    for (k, (a, b)) in rows.iter().zip(back).enumerate() {
+        if a.len() != b.len() {
+            return Some(format!(
+                "row {k}: {} values came back as {}",
+                a.len(),
+                b.len()
+            ));
+        }
+        if let Some((x, y)) = a.iter().zip(b).find(|(x, y)| !same(**x, **y)) {
+            return Some(format!("row {k}: {x:e} came back as {y:e}"));
+        }
+    }
+    None
+}
+
 /// 600 rows (more than one block of the writer thread, so that blocks join correctly)
 /// of the special values, with alternating signs.
 fn special_rows() -> Vec<Vec<f64>> {
@@ -144,25 +174,14 @@ fn special_rows() -> Vec<Vec<f64>> {
 fn special_values_read_back_exactly() {
     let rows = special_rows();
     let back = round_trip(&rows);
-    assert_eq!(back.len(), rows.len());
-    for (a, b) in rows.iter().zip(&back) {
-        assert_eq!(a.len(), b.len());
-        for (x, y) in a.iter().zip(b) {
-            assert!(same_bits(*x, *y), "{x:e} came back as {y:e}");
-        }
-    }
+    assert_eq!(first_difference(&rows, &back, same_bits), None);
 }
 
 #[test]
 fn special_values_read_back_exactly_from_parquet() {
     let rows = special_rows();
     let back = parquet_round_trip(&rows);
-    assert_eq!(back.len(), rows.len());
-    for (a, b) in rows.iter().zip(&back) {
-        for (x, y) in a.iter().zip(b) {
-            assert_eq!(x.to_bits(), y.to_bits(), "{x:e} came back as {y:e}");
-        }
-    }
+    assert_eq!(first_difference(&rows, &back, identical_bits), None);
 }
 
 #[test]
@@ -176,12 +195,7 @@ fn parquet_row_groups_join_in_order() {
         })
         .collect();
     let back = parquet_round_trip(&rows);
-    assert_eq!(back.len(), rows.len());
-    for (a, b) in rows.iter().zip(&back) {
-        for (x, y) in a.iter().zip(b) {
-            assert_eq!(x.to_bits(), y.to_bits());
-        }
-    }
+    assert_eq!(first_difference(&rows, &back, identical_bits), None);
 }
 
 /// Rows of a time column k and the doubles of the given bit patterns.
@@ -213,12 +227,7 @@ proptest! {
             })
             .collect();
         let back = round_trip(&rows);
-        prop_assert_eq!(back.len(), rows.len());
-        for (a, b) in rows.iter().zip(&back) {
-            for (x, y) in a.iter().zip(b) {
-                prop_assert!(same_bits(*x, *y), "{:e} came back as {:e}", x, y);
-            }
-        }
+        prop_assert_eq!(first_difference(&rows, &back, same_bits), None);
     }
 
     #[test]
@@ -228,12 +237,7 @@ proptest! {
         // Every f64 there is: subnormals, NaNs with any payload and sign, ±inf.
         let rows = bit_rows(&bits);
         let back = round_trip(&rows);
-        prop_assert_eq!(back.len(), rows.len());
-        for (a, b) in rows.iter().zip(&back) {
-            for (x, y) in a.iter().zip(b) {
-                prop_assert!(same_bits(*x, *y), "{:e} came back as {:e}", x, y);
-            }
-        }
+        prop_assert_eq!(first_difference(&rows, &back, same_bits), None);
     }
 
     #[test]
@@ -243,12 +247,7 @@ proptest! {
         // Parquet keeps the bits themselves, NaN payloads included.
         let rows = bit_rows(&bits);
         let back = parquet_round_trip(&rows);
-        prop_assert_eq!(back.len(), rows.len());
-        for (a, b) in rows.iter().zip(&back) {
-            for (x, y) in a.iter().zip(b) {
-                prop_assert_eq!(x.to_bits(), y.to_bits(), "{:e} came back as {:e}", x, y);
-            }
-        }
+        prop_assert_eq!(first_difference(&rows, &back, identical_bits), None);
     }
 }
 
