@@ -5,7 +5,11 @@
 //! derivation (Lagrange multipliers eliminated through K⁻¹, written here), and against
 //! Newton's law for the whole chain.
 
-use nalgebra::{DMatrix, DVector, Matrix3};
+// The benchmarks' Ch. 3 vehicle (n links of 0.1 m sharing 0.5 kg) and its hover input.
+#[path = "../benches/models/mod.rs"]
+mod models;
+
+use nalgebra::{DMatrix, DVector};
 use slung_analytic::{Accelerations, Solver, VectorField};
 use slung_geometry::{project_tangent, Vec3};
 use slung_models::{VehicleModel, GRAVITY};
@@ -29,26 +33,14 @@ fn momentum_residual(m: &VehicleModel, s: &State, u: &Input, a: &Accelerations) 
 /// n links of 0.1 m sharing 0.5 kg, each with inertia `j`, bent by up to ±0.9 rad with
 /// large rates.
 fn bent_chain(n: usize, j: f64) -> (VehicleModel, State, Input) {
-    let mut m = VehicleModel::quadrotor(
-        "quadrotor",
-        0.5,
-        Matrix3::from_diagonal(&Vec3::new(0.557e-2, 0.557e-2, 1.05e-2)),
-    )
-    .with_cable(&vec![(0.5 / n as f64, 0.1); n]);
-    for l in &mut m.cable {
-        l.inertia = j;
-    }
+    let m = models::vehicle(n, j);
     let mut s = State::hanging(&m, Vec3::zeros());
     for (i, l) in s.links.iter_mut().enumerate() {
         let a = 0.9 * ((i as f64) * 0.7).sin();
         l.q = Vec3::new(a.sin(), 0.5 * a.cos(), a.cos()).normalize();
         l.omega = project_tangent(&l.q, &Vec3::new(5.0 * (i as f64).sin(), -4.0, 3.0));
     }
-    let u = Input {
-        f: m.hover_thrust(),
-        moment: Vec3::new(1e-3, -2e-3, 5e-4),
-    };
-    (m, s, u)
+    (m, s, models::hover(n))
 }
 
 /// The accelerations of the point masses from the Cartesian model: K P̈ = F + Gᵀλ with
