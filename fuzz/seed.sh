@@ -3,7 +3,7 @@
 # files: fuzz/corpus/urdf from models/*.urdf and the test fixtures, fuzz/corpus/scenario
 # from scenarios/*.toml but the two 4 × 5-link box scenarios, fuzz/corpus/trace from the first rows of traces that
 # `slung run` writes for three shipped scenarios (a vehicle, a closed loop with its
-# control.csv, an assembly), fuzz/corpus/sweep from sweeps/*.toml and one sweep per
+# control.csv, an assembly) and a five-row trace.parquet, fuzz/corpus/sweep from sweeps/*.toml and one sweep per
 # dimension key, fuzz/corpus/replay from the same three runs (run.json, NUL, the
 # trace's first rows, and for the closed loop NUL and its control.csv's first rows).
 # The corpora are not kept in git (fuzz/.gitignore).
@@ -46,6 +46,14 @@ for s in ch3-open-loop-swing ch2-flip ch4-rod; do
         fi
     } > "$corpus/replay/$s"
 done
+
+# A Parquet trace of five rows (`slung run --format parquet`): the Ch. 3 swing cut to
+# 0.04 s at its 10 ms output step, run from a copy beside scenarios/ so that its model
+# path holds.
+sed 's/^duration = 2.0$/duration = 0.04/' scenarios/ch3-open-loop-swing.toml > scenarios/.seed-short.toml
+"$SLUNG" run scenarios/.seed-short.toml --format parquet --out "$tmp/short" --quiet
+rm -f scenarios/.seed-short.toml
+cp "$tmp/short/trace.parquet" "$corpus/trace/ch3-open-loop-swing.trace.parquet"
 
 # Sweeps: the shipped ones, and one random sweep of the Ch. 3 five-link controller per
 # dimension key (fuzz/fuzz_targets/sweep.rs finds ../scenarios/ beside its sweeps/).

@@ -1,5 +1,6 @@
-//! The trace reader behind `slung diff` and `slung plot` (`Trace::from_reader`, the body
-//! of `Trace::read`), and on a trace that reads, the comparison `slung diff` makes (with
+//! The trace reader behind `slung diff` and `slung plot` (`Trace::from_bytes`, the body
+//! of `Trace::read`: CSV text, or Parquet when the bytes start with its magic), and on a
+//! trace that reads, the comparison `slung diff` makes (with
 //! itself and with a small fixed trace, both ways, with and without interpolation, all
 //! columns and one) and the figures `slung plot` would draw.
 
@@ -22,7 +23,7 @@ fn fixed() -> &'static Trace {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(t) = Trace::from_reader(data, Path::new("fuzz.csv")) else {
+    let Ok(t) = Trace::from_bytes(data, Path::new("fuzz.csv")) else {
         return;
     };
     let _ = t.times();

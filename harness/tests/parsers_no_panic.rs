@@ -2,8 +2,8 @@
 //! arbitrary text, text made of scenario fragments, and byte-mutated copies of every
 //! shipped scenario go through both scenario loaders (`VehicleScenario::parse`,
 //! `AssemblyScenario::parse`, at the shipped file's path so that its model is found);
-//! arbitrary bytes and byte-mutated small traces go through the trace reader of
-//! `slung diff` and `slung plot`; arbitrary text and byte-mutated copies of every
+//! arbitrary bytes and byte-mutated small traces (CSV and Parquet) go through the
+//! trace reader of `slung diff` and `slung plot`; arbitrary text and byte-mutated copies of every
 //! shipped sweep go through the sweep loader (`Sweep::parse`), and byte-mutated run
 //! records and traces through the replay's checks and page (`RunDir::from_parts`,
 //! `replay::build_from_runs`). Each must return, with an error for what cannot be a
@@ -143,7 +143,50 @@ fn loads(text: &str, path: &Path) -> bool {
 }
 
 fn reads(bytes: &[u8]) -> bool {
-    Trace::from_reader(bytes, Path::new("mutated.csv")).is_ok()
+    Trace::from_bytes(bytes, Path::new("mutated.csv")).is_ok()
+}
+
+/// The small trace (`TRACES[0]`) as `slung run --format parquet` writes it.
+fn small_parquet() -> &'static [u8] {
+    static P: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    P.get_or_init(|| {
+        use slung_harness::atomic_csv::{AtomicCsv, TableFormat};
+        let t = Trace::from_reader(TRACES[0].as_bytes(), Path::new("small-trace.csv")).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("trace.parquet");
+        let mut w = AtomicCsv::create_as(&path, &t.columns, TableFormat::Parquet).unwrap();
+        for r in &t.rows {
+            w.write(r).unwrap();
+        }
+        w.finish().unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert!(reads(&bytes), "the unmutated file reads");
+        bytes
+    })
+}
+
+/// Every one-byte change of the small Parquet trace (each byte set to 0, 8 — the code of
+/// RLE_DICTIONARY —, 0xFF and its low bit flipped) reads or is an error naming the file;
+/// some reach the parquet crate's own panics, which come back as errors.
+#[test]
+fn every_one_byte_change_of_a_parquet_trace_reads_or_is_an_error() {
+    let good = small_parquet();
+    let mut decoder_failed = 0;
+    for k in 0..good.len() {
+        for v in [0, 8, 0xFF, good[k] ^ 1] {
+            let mut bytes = good.to_vec();
+            bytes[k] = v;
+            if let Err(e) = Trace::from_bytes(&bytes, Path::new("changed.parquet")) {
+                let e = e.to_string();
+                assert!(e.starts_with("changed.parquet: "), "{e}");
+                decoder_failed += usize::from(e.contains("the decoder failed"));
+            }
+        }
+    }
+    assert!(
+        decoder_failed > 0,
+        "no change reached a panic of the decoder"
+    );
 }
 
 fn in_scenarios() -> PathBuf {
@@ -197,6 +240,13 @@ proptest! {
         edits in prop::collection::vec(edit(), 1..8),
     ) {
         let _ = reads(&mutate(TRACES[file].as_bytes(), &edits));
+    }
+
+    #[test]
+    fn mutated_parquet_traces_read_or_are_an_error(
+        edits in prop::collection::vec(edit(), 1..8),
+    ) {
+        let _ = reads(&mutate(small_parquet(), &edits));
     }
 }
 

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use slung_harness::atomic_csv::TableFormat;
 use slung_harness::roa;
 use slung_harness::sweep::{self, table, Base, Sweep, SweepOptions};
 
@@ -24,7 +25,7 @@ fn options(out: &Path) -> SweepOptions {
         out: out.to_path_buf(),
         shard: None,
         jobs: Some(2),
-        keep_traces: false,
+        keep_traces: None,
         resume: false,
         progress: false,
     }
@@ -51,7 +52,7 @@ fn a_weaker_vehicle_of_an_assembly_weakens_the_plant_not_the_controller() {
     );
     let out = tmp.path().join("out");
     let mut o = options(&out);
-    o.keep_traces = true;
+    o.keep_traces = Some(TableFormat::Csv);
     let summary = sweep::run(&s, &o).unwrap();
     assert_eq!((summary.cases, summary.converged), (2, 2));
     let read = |case: &str, file: &str| {
@@ -279,7 +280,7 @@ fn gain_keys_change_the_controller() {
     );
     let out = tmp.path().join("out");
     let mut o = options(&out);
-    o.keep_traces = true;
+    o.keep_traces = Some(TableFormat::Csv);
     sweep::run(&s, &o).unwrap();
     let first = |case: &str| {
         let (h, rows) =

@@ -3,7 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
+use slung_harness::atomic_csv::TableFormat;
 use slung_harness::sweep::{self, table, Sweep, SweepOptions};
+use slung_harness::trace_read::Trace;
 
 fn scenario(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -23,7 +25,7 @@ fn options(out: &Path) -> SweepOptions {
         out: out.to_path_buf(),
         shard: None,
         jobs: Some(1),
-        keep_traces: false,
+        keep_traces: None,
         resume: false,
         progress: false,
     }
@@ -38,6 +40,57 @@ fn column(dir: &Path, name: &str) -> Vec<String> {
     let (header, rows) = table::read_csv(&dir.join(table::CSV_NAME)).unwrap();
     let i = header.iter().position(|h| h == name).unwrap();
     rows.iter().map(|r| r[i].clone()).collect()
+}
+
+/// `--keep-traces=parquet` keeps each case's trace and control trace as Parquet: the
+/// same columns and bits as `--keep-traces` keeps as CSV.
+#[test]
+fn kept_traces_can_be_parquet() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = sweep_file(
+        tmp.path(),
+        "duration = 0.3\n[judge]\nsettle = 0.1\nposition = 10.0\n\
+         [[dimension]]\nkey = \"model.payload_mass\"\nvalues = [1.0, 1.5]\n",
+    );
+    let (csv, parquet) = (tmp.path().join("csv"), tmp.path().join("parquet"));
+    let mut o = options(&csv);
+    o.keep_traces = Some(TableFormat::Csv);
+    sweep::run(&s, &o).unwrap();
+    // Through the command line, as a user writes it.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_slung"))
+        .args([
+            "sweep",
+            "--quiet",
+            "--jobs",
+            "1",
+            "--keep-traces=parquet",
+            "--out",
+        ])
+        .arg(&parquet)
+        .arg(&s.path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for case in ["c000000", "c000001"] {
+        for stem in ["trace", "control"] {
+            let dir = |root: &Path| root.join("traces").join(case).join("analytic");
+            assert!(!dir(&parquet).join(format!("{stem}.csv")).exists());
+            let a = Trace::read(&dir(&csv).join(format!("{stem}.csv"))).unwrap();
+            let b = Trace::read(&dir(&parquet).join(format!("{stem}.parquet"))).unwrap();
+            assert_eq!(a.columns, b.columns, "{case} {stem}");
+            assert_eq!(a.rows.len(), b.rows.len(), "{case} {stem}");
+            for (x, y) in a.rows.iter().flatten().zip(b.rows.iter().flatten()) {
+                assert!(
+                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                    "{case} {stem}: {x:e} came back as {y:e}"
+                );
+            }
+        }
+    }
 }
 
 #[test]
@@ -101,7 +154,7 @@ fn model_error_reaches_the_plant_but_not_the_controller() {
     );
     let out = tmp.path().join("out");
     let mut o = options(&out);
-    o.keep_traces = true;
+    o.keep_traces = Some(TableFormat::Csv);
     sweep::run(&s, &o).unwrap();
     let read = |case: &str, file: &str| {
         table::read_csv(&out.join("traces").join(case).join("analytic").join(file)).unwrap()

@@ -319,11 +319,101 @@ fn slung_run_writes_the_csv_trace_as_parquet() {
     let (names, rows) = read_parquet(&out.join("trace.failed.parquet"));
     assert_eq!(names.first().map(String::as_str), Some("t"));
     assert!(!rows.is_empty());
-    // --plots and --replay read trace.csv: refused with parquet.
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_slung"))
-        .args(["run", "--format", "parquet", "--plots"])
-        .arg(&scenario)
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
+}
+
+/// What reads a trace reads the Parquet file as the CSV: `Trace::read` gives the same
+/// columns and bits, `slung diff` finds no difference at zero tolerance, `slung plot`
+/// draws the same figures byte for byte, and `slung run --format parquet --plots
+/// --replay` writes the plots and the page from trace.parquet.
+#[test]
+fn diff_plot_and_replay_read_parquet_as_csv() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = tempfile::tempdir().unwrap();
+    let slung = |args: &[&std::ffi::OsStr]| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_slung"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    // Closed loop, so that control.csv / control.parquet take part.
+    let scenario = root.join("scenarios/ch3-five-link.toml");
+    let (csv, parquet) = (dir.path().join("csv"), dir.path().join("parquet"));
+    for (out, format) in [(&csv, "csv"), (&parquet, "parquet")] {
+        slung(&[
+            "run".as_ref(),
+            "--quiet".as_ref(),
+            "--plots".as_ref(),
+            "--replay".as_ref(),
+            "--format".as_ref(),
+            format.as_ref(),
+            "--out".as_ref(),
+            out.as_os_str(),
+            scenario.as_os_str(),
+        ]);
+    }
+    for stem in ["trace", "control"] {
+        let a = Trace::read(&csv.join(format!("{stem}.csv"))).unwrap();
+        let b = Trace::read(&parquet.join(format!("{stem}.parquet"))).unwrap();
+        assert_eq!(a.columns, b.columns, "{stem}");
+        assert_eq!(
+            first_difference(&a.rows, &b.rows, identical_bits),
+            None,
+            "{stem}"
+        );
+        // By content, not by name.
+        let renamed = dir.path().join(format!("{stem}-parquet.csv"));
+        std::fs::copy(parquet.join(format!("{stem}.parquet")), &renamed).unwrap();
+        let c = Trace::read(&renamed).unwrap();
+        assert_eq!(
+            first_difference(&c.rows, &b.rows, identical_bits),
+            None,
+            "{stem}"
+        );
+    }
+    let report = slung(&[
+        "diff".as_ref(),
+        "--atol".as_ref(),
+        "0".as_ref(),
+        csv.join("trace.csv").as_os_str(),
+        parquet.join("trace.parquet").as_os_str(),
+    ]);
+    assert!(report.trim_end().ends_with("SAME"), "{report}");
+    let plots = |d: &Path| {
+        let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(d.join("plots"))
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    std::fs::read(e.path()).unwrap(),
+                )
+            })
+            .collect();
+        files.sort();
+        files
+    };
+    let (a, b) = (plots(&csv), plots(&parquet));
+    assert!(!a.is_empty());
+    assert_eq!(
+        a.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        b.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    for (x, y) in a.iter().zip(&b) {
+        assert!(
+            x.1 == y.1,
+            "{} differs between the csv and the parquet run",
+            x.0
+        );
+    }
+    // The same page but for the run directory it names.
+    let page = |d: &Path| {
+        std::fs::read_to_string(d.join("replay.html"))
+            .unwrap()
+            .replace(&format!("\"dir\":\"{}\"", d.display()), "\"dir\":DIR")
+    };
+    let (a, b) = (page(&csv), page(&parquet));
+    assert!(a.contains("\"dir\":DIR"));
+    assert!(a == b, "the replay pages differ");
 }

@@ -99,7 +99,7 @@ Controller = Union[Callable[[float, Dict[str, Any]], Any], Any]
 
 def run(scenario: Union[Scenario, PathLike], plant: str = "analytic",
         controller: Optional[Controller] = None,
-        out: Optional[PathLike] = None) -> Trace:
+        out: Optional[PathLike] = None, format: str = "csv") -> Trace:
     """Runs ``scenario`` on the ``"analytic"`` or ``"rapier"`` plant.
 
     ``controller``: None flies the scenario's own controller (or input schedule);
@@ -111,19 +111,23 @@ def run(scenario: Union[Scenario, PathLike], plant: str = "analytic",
 
     ``out``: when given, the directory gets trace.csv, control.csv (the scenario's own
     closed loop) and run.json as ``slung run SCENARIO --out DIR`` writes them; a run
-    that fails there leaves trace.failed.csv and run.failed.json.
+    that fails there leaves trace.failed.csv and run.failed.json. ``format="parquet"``
+    writes trace.parquet and control.parquet instead, as ``slung run --format parquet``.
 
     Raises ``FileNotFoundError`` / ``ValueError`` for a scenario that cannot be read,
     ``slung.SimulationError`` when the run diverges or a plant step fails.
     """
     sc = _scenario(scenario)
     columns, rows, info = _slung.run(sc, plant, controller,
-                                     None if out is None else os.fspath(out))
+                                     None if out is None else os.fspath(out), format)
     return Trace(columns, rows, info)
 
 
 def read_trace(path: PathLike) -> Trace:
-    """Reads a trace CSV (as ``slung run`` writes it) into a ``Trace``."""
+    """Reads a trace (``trace.csv``, or ``trace.parquet`` from ``slung run --format
+    parquet``, told apart by their content) into a ``Trace``. A Parquet file from
+    pandas or pyarrow reads too when its columns are float64, the first named ``t``,
+    without nulls."""
     p = os.fspath(path)
     columns, rows = _slung.read_trace(p)
     return Trace(columns, rows, path=p)

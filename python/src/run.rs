@@ -10,7 +10,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slung_controllers::Controller;
-use slung_harness::cli::run::{write_run_with, RunOutput};
+use slung_harness::atomic_csv::TableFormat;
+use slung_harness::cli::run::{write_run_as, RunOutput};
 use slung_harness::output_budget::{OutputLimit, DEFAULT_MAX_OUTPUT};
 use slung_harness::plants::PlantKind;
 use slung_harness::run::simulate;
@@ -28,6 +29,16 @@ fn plant_kind(name: &str) -> PyResult<PlantKind> {
         "rapier" => Ok(PlantKind::Rapier),
         other => Err(PyValueError::new_err(format!(
             "plant: expected \"analytic\" or \"rapier\", got {other:?}"
+        ))),
+    }
+}
+
+fn table_format(name: &str) -> PyResult<TableFormat> {
+    match name {
+        "csv" => Ok(TableFormat::Csv),
+        "parquet" => Ok(TableFormat::Parquet),
+        other => Err(PyValueError::new_err(format!(
+            "format: expected \"csv\" or \"parquet\", got {other:?}"
         ))),
     }
 }
@@ -54,17 +65,20 @@ struct Ran {
 /// Runs `scenario` on `plant`, flown by `controller` (a callable or an object with
 /// `step(t, state) -> inputs`) or by the scenario's own controller when None; with `out`,
 /// writes trace.csv, control.csv (the scenario's closed loop) and run.json there as
-/// `slung run` does. Returns (columns, rows as an array, a dict about the run).
+/// `slung run` does (trace.parquet and control.parquet with `format = "parquet"`).
+/// Returns (columns, rows as an array, a dict about the run).
 #[pyfunction]
-#[pyo3(signature = (scenario, plant = "analytic", controller = None, out = None))]
+#[pyo3(signature = (scenario, plant = "analytic", controller = None, out = None, format = "csv"))]
 pub fn run<'py>(
     py: Python<'py>,
     scenario: PyRef<'py, ScenarioPy>,
     plant: &str,
     controller: Option<Bound<'py, PyAny>>,
     out: Option<PathBuf>,
+    format: &str,
 ) -> PyResult<(Vec<String>, Bound<'py, PyAny>, Bound<'py, PyDict>)> {
     let kind = plant_kind(plant)?;
+    let format = table_format(format)?;
     let step = controller.as_ref().map(step_function).transpose()?;
     let name = match &controller {
         Some(c) => format!("python:{}", c.get_type().qualname()?),
@@ -93,7 +107,7 @@ pub fn run<'py>(
                 let extra = (!name.is_empty()).then(
                     || serde_json::json!({ "controller": { "kind": "python", "name": name } }),
                 );
-                write_run_with(
+                write_run_as(
                     sc.as_ref(),
                     plant.as_mut(),
                     ctrl,
@@ -105,6 +119,7 @@ pub fn run<'py>(
                         max_output,
                         extra,
                     },
+                    format,
                 )
                 .and_then(|w| {
                     let t = Trace::read(&w.trace)?;

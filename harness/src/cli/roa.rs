@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::Verdict;
+use crate::atomic_csv::TableFormat;
 use crate::roa;
 use crate::sweep::{Sweep, SweepOptions};
 use crate::HarnessError;
@@ -25,9 +26,17 @@ pub struct RoaArgs {
     /// Run only the cases whose rows are missing in DIR (none after a merge: it draws).
     #[arg(long)]
     pub resume: bool,
-    /// Write every case's trace.csv (and control.csv) to DIR/traces/<case>/<plant>/.
-    #[arg(long)]
-    pub keep_traces: bool,
+    /// Write every case's trace.csv (and control.csv) to DIR/traces/<case>/<plant>/;
+    /// `--keep-traces=parquet` writes trace.parquet (and control.parquet) instead.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "FORMAT",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = "csv"
+    )]
+    pub keep_traces: Option<TableFormat>,
     /// Never draw a progress bar.
     #[arg(long)]
     pub quiet: bool,

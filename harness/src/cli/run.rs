@@ -48,9 +48,9 @@ pub struct RunArgs {
     #[arg(long, default_value_t = DEFAULT_FPS, requires = "replay")]
     pub fps: f64,
     /// How the trace (and control trace) are written: `csv` (DIR/trace.csv) or
-    /// `parquet` (DIR/trace.parquet, the same columns; not with --plots or --replay,
-    /// which read trace.csv).
-    #[arg(long, value_enum, default_value = "csv", conflicts_with_all = ["plots", "replay"])]
+    /// `parquet` (DIR/trace.parquet, the same columns, bit for bit; `slung diff`,
+    /// `plot` and `replay` read either).
+    #[arg(long, value_enum, default_value = "csv")]
     pub format: TableFormat,
 }
 

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
+use crate::atomic_csv::TableFormat;
 use crate::sweep::{self, Sweep, SweepOptions};
 use crate::HarnessError;
 
@@ -27,9 +28,17 @@ pub struct SweepArgs {
     /// Threads (default: one per core).
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Write every case's trace.csv (and control.csv) to DIR/traces/<case>/<plant>/.
-    #[arg(long)]
-    pub keep_traces: bool,
+    /// Write every case's trace.csv (and control.csv) to DIR/traces/<case>/<plant>/;
+    /// `--keep-traces=parquet` writes trace.parquet (and control.parquet) instead.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "FORMAT",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = "csv"
+    )]
+    pub keep_traces: Option<TableFormat>,
     /// Run only the cases whose rows are missing in DIR.
     #[arg(long)]
     pub resume: bool,

@@ -15,7 +15,7 @@ pub mod vehicle_panels;
 
 use std::path::{Path, PathBuf};
 
-use crate::trace_read::Trace;
+use crate::trace_read::{table_in, Trace};
 use crate::HarnessError;
 use figure::Figure;
 
@@ -38,20 +38,18 @@ pub fn figures(trace: &Trace, control: Option<&Trace>) -> Vec<Figure> {
     }
 }
 
-/// Reads `dir/trace.csv` (and `dir/control.csv` when present) and writes every figure to
-/// `out` (default `dir/plots`). Returns the files written.
+/// Reads `dir/trace.csv` or `dir/trace.parquet` (and the control trace when present)
+/// and writes every figure to `out` (default `dir/plots`). Returns the files written.
 pub fn plot_dir(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, HarnessError> {
-    let trace_path = dir.join("trace.csv");
-    if !trace_path.exists() {
+    let Some(trace_path) = table_in(dir, "trace")? else {
         return Err(HarnessError::Other(format!(
-            "{}: no trace.csv here (write one with `slung run SCENARIO --out {}`)",
+            "{}: no trace.csv or trace.parquet here (write one with `slung run SCENARIO --out {}`)",
             dir.display(),
             dir.display()
         )));
-    }
+    };
     let trace = Trace::read(&trace_path)?;
-    let control_path = dir.join("control.csv");
-    let control = if control_path.exists() {
+    let control = if let Some(control_path) = table_in(dir, "control")? {
         let c = Trace::read(&control_path)?;
         if c.rows.len() != trace.rows.len()
             || c.rows

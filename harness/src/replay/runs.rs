@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use crate::trace_diff::TIME_MATCH;
-use crate::trace_read::Trace;
+use crate::trace_read::{table_in, Trace};
 use crate::HarnessError;
 
 /// One run directory, read and checked.
@@ -40,22 +40,24 @@ impl RunDir {
                 "not a run directory (give the DIR of `slung run … --out DIR`)",
             ));
         }
-        let trace_path = dir.join("trace.csv");
-        if !trace_path.is_file() {
-            let failed = dir.join("trace.failed.csv");
+        let Some(trace_path) = table_in(dir, "trace")? else {
+            let failed = ["csv", "parquet"]
+                .map(|ext| dir.join(format!("trace.failed.{ext}")))
+                .into_iter()
+                .find(|p| p.is_file());
             return Err(other(
-                &trace_path,
-                if failed.is_file() {
-                    format!(
+                &dir.join("trace.csv"),
+                match failed {
+                    Some(failed) => format!(
                         "no trace in this directory, only {} from a run that failed; a replay needs a complete trace",
                         failed.display()
-                    )
-                } else {
-                    "no trace in this directory (write one with `slung run SCENARIO --out DIR`)"
-                        .to_string()
+                    ),
+                    None => "no trace in this directory, neither trace.csv nor trace.parquet \
+                             (write one with `slung run SCENARIO --out DIR`)"
+                        .to_string(),
                 },
             ));
-        }
+        };
         let trace = Trace::read(&trace_path)?;
         let record_path = dir.join("run.json");
         let record_text =
@@ -64,11 +66,9 @@ impl RunDir {
                 what: "cannot read the run record the replay takes the model from",
                 source,
             })?;
-        let control_path = dir.join("control.csv");
-        let control = if control_path.is_file() {
-            Some(Trace::read(&control_path)?)
-        } else {
-            None
+        let control = match table_in(dir, "control")? {
+            Some(control_path) => Some(Trace::read(&control_path)?),
+            None => None,
         };
         Self::from_parts(dir, trace, &record_path, &record_text, control)
     }

@@ -13,6 +13,7 @@ pub mod heatmap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::atomic_csv::TableFormat;
 use crate::plants::PlantKind;
 use crate::sweep::file::Values;
 use crate::sweep::{self, case_run, cases, table, Base, Sweep, SweepOptions, SweepSummary};
@@ -276,7 +277,12 @@ pub fn run(sweep: &Sweep, options: &SweepOptions) -> Result<RoaSummary, HarnessE
         let index: usize = id[1..].parse().unwrap_or(0);
         let case = cases::case(sweep, index).map_err(|m| HarnessError::scenario(&sweep.path, m))?;
         let dir = out.join("counterexamples").join(id);
-        case_run::run_case(sweep, &base, &case, Some(&dir));
+        case_run::run_case(
+            sweep,
+            &base,
+            &case,
+            Some((&dir, options.keep_traces.unwrap_or(TableFormat::Csv))),
+        );
     }
     if proved.region.is_some() {
         if violations.is_empty() {

@@ -15,7 +15,7 @@ use super::case_apply::{apply, AppliedCase, Base};
 use super::cases::Case;
 use super::file::{Judge, Sweep};
 use super::rotor_scale::RotorScaledPlant;
-use crate::atomic_csv::AtomicCsv;
+use crate::atomic_csv::{AtomicCsv, TableFormat};
 use crate::plants::PlantKind;
 use crate::run::simulate;
 use crate::trace::TraceWriter;
@@ -107,9 +107,14 @@ impl Errors {
     }
 }
 
-/// Runs `case` on every plant of `sweep`; with `traces`, writes each plant's trace and
-/// diagnostics to `traces/<plant>/`.
-pub fn run_case(sweep: &Sweep, base: &Base, case: &Case, traces: Option<&Path>) -> CaseOutcome {
+/// Runs `case` on every plant of `sweep`; with `traces` (a folder and a format), writes
+/// each plant's trace and diagnostics to `<folder>/<plant>/`.
+pub fn run_case(
+    sweep: &Sweep,
+    base: &Base,
+    case: &Case,
+    traces: Option<(&Path, TableFormat)>,
+) -> CaseOutcome {
     let applied = apply(sweep, base, case);
     let plants: Vec<PlantOutcome> = sweep
         .plants
@@ -117,8 +122,13 @@ pub fn run_case(sweep: &Sweep, base: &Base, case: &Case, traces: Option<&Path>) 
         .map(|&kind| match &applied {
             Err(e) => failed(e.clone(), 0.0),
             Ok(case) => {
-                let dir = traces.map(|t| t.join(kind.name()));
-                run_plant(sweep, case, kind, dir.as_deref())
+                let dir = traces.map(|(t, format)| (t.join(kind.name()), format));
+                run_plant(
+                    sweep,
+                    case,
+                    kind,
+                    dir.as_ref().map(|(d, format)| (d.as_path(), *format)),
+                )
             }
         })
         .collect();
@@ -161,7 +171,7 @@ fn run_plant(
     sweep: &Sweep,
     case: &AppliedCase,
     kind: PlantKind,
-    traces: Option<&Path>,
+    traces: Option<(&Path, TableFormat)>,
 ) -> PlantOutcome {
     let start = Instant::now();
     let s = case.scenario.as_ref();
@@ -214,7 +224,7 @@ fn run_plant(
     let mut saturated_samples = 0usize;
 
     let mut writers = match traces {
-        Some(dir) => match open_traces(dir, plant_system, &columns) {
+        Some((dir, format)) => match open_traces(dir, format, plant_system, &columns) {
             Ok(w) => Some(w),
             Err(e) => return failed(e.to_string(), start.elapsed().as_secs_f64()),
         },
@@ -343,17 +353,27 @@ fn run_plant(
 
 type Writers = (TraceWriter, Option<AtomicCsv>);
 
-fn open_traces(dir: &Path, system: &System, columns: &[String]) -> Result<Writers, HarnessError> {
+fn open_traces(
+    dir: &Path,
+    format: TableFormat,
+    system: &System,
+    columns: &[String],
+) -> Result<Writers, HarnessError> {
     std::fs::create_dir_all(dir).map_err(|source| HarnessError::Io {
         path: dir.to_path_buf(),
         what: "creating the case's trace folder",
         source,
     })?;
-    let trace = TraceWriter::create(&dir.join("trace.csv"), system)?;
+    let ext = format.extension();
+    let trace = TraceWriter::create_as(&dir.join(format!("trace.{ext}")), system, format)?;
     let control = if columns.is_empty() {
         None
     } else {
-        Some(AtomicCsv::create(&dir.join("control.csv"), columns)?)
+        Some(AtomicCsv::create_as(
+            &dir.join(format!("control.{ext}")),
+            columns,
+            format,
+        )?)
     };
     Ok((trace, control))
 }

@@ -23,6 +23,8 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::atomic_csv::TableFormat;
 use rayon::prelude::*;
 
 pub use case_apply::{apply, AppliedCase, Base, BaseScenario};
@@ -44,8 +46,8 @@ pub struct SweepOptions {
     pub shard: Option<(usize, usize)>,
     /// Threads (default: rayon's, one per core).
     pub jobs: Option<usize>,
-    /// Write every case's traces to `out/traces/<case>/<plant>/`.
-    pub keep_traces: bool,
+    /// Write every case's traces to `out/traces/<case>/<plant>/`, in this format.
+    pub keep_traces: Option<TableFormat>,
     /// Run only the cases whose rows are missing in `out`.
     pub resume: bool,
     /// Draw a progress bar (only when stderr is a terminal).
@@ -187,8 +189,15 @@ pub fn run(sweep: &Sweep, options: &SweepOptions) -> Result<SweepSummary, Harnes
             }
             let traces = options
                 .keep_traces
-                .then(|| out.join("traces").join(&case.id));
-            let outcome = case_run::run_case(sweep, &base, case, traces.as_deref());
+                .map(|format| (out.join("traces").join(&case.id), format));
+            let outcome = case_run::run_case(
+                sweep,
+                &base,
+                case,
+                traces
+                    .as_ref()
+                    .map(|(dir, format)| (dir.as_path(), *format)),
+            );
             // An interrupted case is not an outcome: leave it for --resume.
             if crate::interrupt::pending().is_some() {
                 return;
