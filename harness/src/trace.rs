@@ -89,12 +89,19 @@ pub fn append_row(model: &System, state: &SystemState, inputs: &[Input], out: &m
         out.extend_from_slice(&rigid(&state.vehicle(model, i)));
         let u = inputs.get(i).copied().unwrap_or_else(Input::zero);
         out.extend_from_slice(&[u.f, u.moment[0], u.moment[1], u.moment[2]]);
-        for (l, p) in state.links(i).iter().zip(state.link_points(model, i)) {
+        // Twelve values a link, written in place as its point comes (a Ch. 4 cable's
+        // from the payload up): no vector of points per row.
+        let links = state.links(i);
+        let start = out.len();
+        out.resize(start + 12 * links.len(), 0.0);
+        let cells = &mut out[start..];
+        state.visit_link_points(model, i, |j, p| {
+            let Some(l) = links.get(j) else { return };
             let (x, v, q, w) = (&p.x, &p.v, &l.q, &l.omega);
-            out.extend_from_slice(&[
+            cells[12 * j..12 * j + 12].copy_from_slice(&[
                 x[0], x[1], x[2], v[0], v[1], v[2], q[0], q[1], q[2], w[0], w[1], w[2],
             ]);
-        }
+        });
     }
 }
 

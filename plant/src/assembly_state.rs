@@ -78,16 +78,28 @@ impl AssemblyState {
     /// x_ij = x₀ + R₀ρᵢ − Σ_{a>j} l_ia q_ia and its velocity, j = 1…nᵢ (thesis eq.
     /// `xij`): the point masses of cable i, vehicle to payload.
     pub fn link_points(&self, model: &PayloadAssembly, i: usize) -> Vec<PointMotion> {
+        let mut out = vec![self.attachment(model, i); model.carriers[i].cable.len()];
+        self.visit_link_points(model, i, |j, p| out[j] = p);
+        out
+    }
+
+    /// [`Self::link_points`] handed to `visit` one at a time as (index j, point), from
+    /// the payload up (j = nᵢ−1 first: the sum runs from the attachment), without a
+    /// vector (a trace row is written from them at every output step).
+    pub fn visit_link_points(
+        &self,
+        model: &PayloadAssembly,
+        i: usize,
+        mut visit: impl FnMut(usize, PointMotion),
+    ) {
         let cable = &model.carriers[i].cable;
         let links = &self.carriers[i].links;
         let mut p = self.attachment(model, i);
-        let mut out = vec![p; cable.len()];
         for j in (0..cable.len()).rev() {
-            out[j] = p;
+            visit(j, p);
             p.x -= links[j].q * cable[j].length;
             p.v -= links[j].q_dot() * cable[j].length;
         }
-        out
     }
 
     /// xᵢ = x₀ + R₀ρᵢ − Σ_a l_ia q_ia and its velocity (thesis eq. `xi`): vehicle i.

@@ -91,16 +91,25 @@ impl State {
     /// point mass of every link, vehicle to payload (thesis eq. `posvec33`, with the
     /// cable's joint on the vehicle at [`Self::cable_joint`]).
     pub fn link_points(&self, model: &VehicleModel) -> Vec<PointMotion> {
+        let mut out = vec![self.cable_joint(model); self.links.len().min(model.cable.len())];
+        self.visit_link_points(model, |j, p| out[j] = p);
+        out
+    }
+
+    /// [`Self::link_points`] handed to `visit` one at a time as (index, point), vehicle
+    /// to payload, without a vector (a trace row is written from them at every output
+    /// step).
+    pub fn visit_link_points(
+        &self,
+        model: &VehicleModel,
+        mut visit: impl FnMut(usize, PointMotion),
+    ) {
         let mut p = self.cable_joint(model);
-        self.links
-            .iter()
-            .zip(&model.cable)
-            .map(|(s, l)| {
-                p.x += s.q * l.length;
-                p.v += s.q_dot() * l.length;
-                p
-            })
-            .collect()
+        for (j, (s, l)) in self.links.iter().zip(&model.cable).enumerate() {
+            p.x += s.q * l.length;
+            p.v += s.q_dot() * l.length;
+            visit(j, p);
+        }
     }
 
     /// The positions of [`Self::link_points`], m.

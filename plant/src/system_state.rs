@@ -130,6 +130,22 @@ impl SystemState {
         }
     }
 
+    /// The points of [`Self::link_points`] handed to `visit` as (index, point), in the
+    /// order they are computed (vehicle to payload for a Ch. 2–3 cable, payload up for a
+    /// Ch. 4 one), without a vector.
+    pub fn visit_link_points(
+        &self,
+        model: &System,
+        i: usize,
+        visit: impl FnMut(usize, PointMotion),
+    ) {
+        match (self, model) {
+            (SystemState::Vehicle(s), System::Vehicle(m)) => s.visit_link_points(m, visit),
+            (SystemState::Assembly(s), System::Assembly(m)) => s.visit_link_points(m, i, visit),
+            _ => {}
+        }
+    }
+
     /// True when every number is finite.
     pub fn is_finite(&self) -> bool {
         match self {
