@@ -165,16 +165,20 @@ impl Trace {
             .map(|k| data.iter().map(|c| c[k]).collect())
             .collect();
         for (k, pair) in rows.windows(2).enumerate() {
-            let (prev, t) = (pair[0][0], pair[1][0]);
-            if t.partial_cmp(&prev) != Some(std::cmp::Ordering::Greater) {
-                return Err(bad(format!(
-                    "row {}: time {t} does not increase (previous {prev})",
-                    k + 2
-                )));
+            if let Some(why) = out_of_order(pair[0][0], pair[1][0]) {
+                return Err(bad(format!("row {}: {why}", k + 2)));
             }
         }
+        Self::whole(path, columns, rows)
+    }
+
+    /// The trace of `columns` and `rows` read from `path`, refused when it has no row.
+    fn whole(path: &Path, columns: Vec<String>, rows: Vec<Vec<f64>>) -> Result<Self, HarnessError> {
         if rows.is_empty() {
-            return Err(bad("the trace has columns but no rows".into()));
+            return Err(HarnessError::Other(format!(
+                "{}: the trace has a header but no rows",
+                path.display()
+            )));
         }
         Ok(Self {
             path: path.to_path_buf(),
@@ -220,24 +224,15 @@ impl Trace {
                 })?;
                 row.push(v);
             }
-            if let Some(prev) = rows.last().map(|r: &Vec<f64>| r[0]) {
-                if row[0].partial_cmp(&prev) != Some(std::cmp::Ordering::Greater) {
-                    return Err(bad(format!(
-                        "line {line}: time {} does not increase (previous {prev})",
-                        row[0]
-                    )));
-                }
+            if let Some(why) = rows
+                .last()
+                .and_then(|r: &Vec<f64>| out_of_order(r[0], row[0]))
+            {
+                return Err(bad(format!("line {line}: {why}")));
             }
             rows.push(row);
         }
-        if rows.is_empty() {
-            return Err(bad("the trace has a header but no rows".into()));
-        }
-        Ok(Self {
-            path: path.to_path_buf(),
-            columns,
-            rows,
-        })
+        Self::whole(path, columns, rows)
     }
 
     /// The index of column `name`.
@@ -263,6 +258,12 @@ impl Trace {
         let s = (t - a[0]) / (b[0] - a[0]);
         a[j] + s * (b[j] - a[j])
     }
+}
+
+/// Why time `t` cannot follow `prev` (times strictly increase), when it cannot.
+fn out_of_order(prev: f64, t: f64) -> Option<String> {
+    (t.partial_cmp(&prev) != Some(std::cmp::Ordering::Greater))
+        .then(|| format!("time {t} does not increase (previous {prev})"))
 }
 
 /// The header rules both formats share: the first column is `t`, no name twice.

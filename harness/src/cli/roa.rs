@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::sweep::KeepTraces;
 use super::Verdict;
-use crate::atomic_csv::TableFormat;
 use crate::roa;
 use crate::sweep::{Sweep, SweepOptions};
 use crate::HarnessError;
@@ -26,17 +26,8 @@ pub struct RoaArgs {
     /// Run only the cases whose rows are missing in DIR (none after a merge: it draws).
     #[arg(long)]
     pub resume: bool,
-    /// Write every case's trace.csv (and control.csv) to DIR/traces/<case>/<plant>/;
-    /// `--keep-traces=parquet` writes trace.parquet (and control.parquet) instead.
-    #[arg(
-        long,
-        value_enum,
-        value_name = "FORMAT",
-        num_args = 0..=1,
-        require_equals = true,
-        default_missing_value = "csv"
-    )]
-    pub keep_traces: Option<TableFormat>,
+    #[command(flatten)]
+    pub keep: KeepTraces,
     /// Never draw a progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -49,7 +40,7 @@ pub fn execute(a: RoaArgs) -> Result<Verdict, HarnessError> {
         out: a.out,
         shard: None,
         jobs: a.jobs,
-        keep_traces: a.keep_traces,
+        keep_traces: a.keep.keep_traces,
         resume: a.resume,
         progress: !a.quiet,
     };

@@ -28,6 +28,19 @@ pub struct SweepArgs {
     /// Threads (default: one per core).
     #[arg(long)]
     pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub keep: KeepTraces,
+    /// Run only the cases whose rows are missing in DIR.
+    #[arg(long)]
+    pub resume: bool,
+    /// Never draw a progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `--keep-traces[=FORMAT]`, as `slung sweep` and `slung roa` take it.
+#[derive(Debug, Args)]
+pub struct KeepTraces {
     /// Write every case's trace.csv (and control.csv) to DIR/traces/<case>/<plant>/;
     /// `--keep-traces=parquet` writes trace.parquet (and control.parquet) instead.
     #[arg(
@@ -39,12 +52,6 @@ pub struct SweepArgs {
         default_missing_value = "csv"
     )]
     pub keep_traces: Option<TableFormat>,
-    /// Run only the cases whose rows are missing in DIR.
-    #[arg(long)]
-    pub resume: bool,
-    /// Never draw a progress bar.
-    #[arg(long)]
-    pub quiet: bool,
 }
 
 /// The subcommands of `slung sweep`.
@@ -84,7 +91,7 @@ pub fn execute(a: SweepArgs) -> Result<(), HarnessError> {
         out: a.out,
         shard: a.shard,
         jobs: a.jobs,
-        keep_traces: a.keep_traces,
+        keep_traces: a.keep.keep_traces,
         resume: a.resume,
         progress: !a.quiet,
     };
