@@ -86,6 +86,8 @@ pub struct AtomicCsv {
     writer: Option<JoinHandle<std::io::Result<()>>>,
     /// The file is in place (or kept as failed): nothing left to do on drop.
     settled: bool,
+    /// A write failed (a full disk): the file holds only the rows that fit.
+    cut_short: bool,
 }
 
 impl AtomicCsv {
@@ -226,6 +228,7 @@ impl AtomicCsv {
             spare,
             writer: Some(writer),
             settled: false,
+            cut_short: false,
         })
     }
 
@@ -284,7 +287,9 @@ impl AtomicCsv {
         let Some(writer) = self.writer.take() else {
             return Ok(());
         };
-        match writer.join() {
+        let joined = writer.join();
+        self.cut_short |= !matches!(joined, Ok(Ok(())));
+        match joined {
             Ok(Ok(())) => Ok(()),
             Ok(Err(source)) => Err(HarnessError::Io {
                 path: self.tmp.clone(),
@@ -326,6 +331,18 @@ impl AtomicCsv {
         }
         self.settled = true;
         Ok(self.target.clone())
+    }
+
+    /// Ends an unfinished file as dropping it does (every row so far handed over, the
+    /// file kept as `<stem>.failed.<ext>`) and says whether it holds every row written
+    /// to it: false when a write failed (a full disk), and then it holds the rows that
+    /// fit — a CSV whose last line may be cut, a Parquet file without its footer, which
+    /// Parquet readers cannot open.
+    pub fn keep_failed(mut self) -> bool {
+        let _ = self.hand_over();
+        let _ = self.join_writer();
+        self.keep_as_failed();
+        !self.cut_short
     }
 
     /// The rows written so far under `<stem>.failed.csv`, the hidden temporary gone

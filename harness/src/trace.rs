@@ -148,6 +148,12 @@ impl TraceWriter {
         self.csv.finish()
     }
 
+    /// Ends an unfinished trace as [`AtomicCsv::keep_failed`] does; true when it holds
+    /// every row written to it.
+    pub fn keep_failed(self) -> bool {
+        self.csv.keep_failed()
+    }
+
     /// Where a failed run's partial trace ends up.
     pub fn failed_path(&self) -> &Path {
         self.csv.failed_path()

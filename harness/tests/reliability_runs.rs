@@ -169,6 +169,59 @@ fn interrupted_by(signal: i32, expected_exit: i32, name: &str, twice: bool) {
             .unwrap();
     assert_eq!(record["status"], "interrupted");
     assert_eq!(record["trace_rows"].as_u64(), Some(rows as u64));
+    assert_eq!(record["kept_whole"], true);
+}
+
+/// The same promise for `--format parquet`: the rows so far are kept as a complete,
+/// readable trace.failed.parquet (the writer closes the file with its footer), the
+/// earlier trace.parquet is untouched, no hidden partial file is left, and the record
+/// counts what the file holds.
+#[test]
+fn an_interrupted_parquet_run_keeps_a_readable_trace() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("trace.parquet"), "earlier trace\n").unwrap();
+    let sc = write(dir.path(), "long.toml", &swing(1e4, 0.1));
+    let mut child = spawn(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--format",
+        "parquet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    // The first row group (1 MiB: 1,579 rows of 83 values) is on disk.
+    wait_for(&out.join(".trace.partial.parquet"), 1_000_000, &mut child);
+    // SAFETY: kill(2) on our own child's pid.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.contains("trace.failed.parquet"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("trace.parquet")).unwrap(),
+        "earlier trace\n"
+    );
+    assert!(
+        hidden_partials(&out).is_empty(),
+        "{:?}",
+        hidden_partials(&out)
+    );
+    let kept = slung_harness::trace_read::Trace::read(&out.join("trace.failed.parquet")).unwrap();
+    assert!(
+        kept.rows.len() >= 1_579,
+        "only {} rows kept",
+        kept.rows.len()
+    );
+    assert_eq!(kept.columns.len(), 83);
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.failed.json")).unwrap())
+            .unwrap();
+    assert_eq!(record["status"], "interrupted");
+    assert_eq!(record["trace_rows"].as_u64(), Some(kept.rows.len() as u64));
+    assert_eq!(record["kept_whole"], true);
 }
 
 #[test]
@@ -352,8 +405,74 @@ fn a_full_disk_is_an_error_naming_the_file_and_loses_nothing() {
         err.contains("No space left on device") && err.contains("partial.csv"),
         "{err}"
     );
+    assert!(
+        err.contains("what reached the disk") && err.contains("cut short"),
+        "{err}"
+    );
     assert_eq!(
         std::fs::read_to_string(out.join("trace.csv")).unwrap(),
+        "earlier trace\n"
+    );
+    assert!(
+        hidden_partials(&out).is_empty(),
+        "{:?}",
+        hidden_partials(&out)
+    );
+}
+
+/// A full disk under `--format parquet`: the row group that does not fit is an error
+/// naming the file, the earlier trace.parquet is untouched and no partial file is left.
+#[test]
+fn a_full_disk_under_parquet_is_an_error_naming_the_file_and_loses_nothing() {
+    let Some(disk) = SmallDisk::mount("32m") else {
+        return;
+    };
+    let root = disk.dir.path();
+    let out = root.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("trace.parquet"), "earlier trace\n").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    // 10,001 rows of 83 values (6.6 MB): row groups of 1,579 rows, about one a second
+    // on the rapier plant.
+    let sc = write(dir.path(), "hover.toml", &swing(10.0, 0.001));
+    let mut child = spawn(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--plant",
+        "rapier",
+        "--format",
+        "parquet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    wait_for(&out.join(".trace.partial.parquet"), 0, &mut child);
+    {
+        use std::io::Write;
+        let mut filler = std::fs::File::create(root.join("filler")).unwrap();
+        let chunk = vec![0u8; 1 << 16];
+        loop {
+            match filler.write(&chunk) {
+                Ok(0) => break,
+                Ok(_) => {}
+                Err(e) if e.raw_os_error() == Some(libc::ENOSPC) => break,
+                Err(e) => panic!("filling the disk: {e}"),
+            }
+        }
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("No space left on device") && err.contains("partial.parquet"),
+        "{err}"
+    );
+    assert!(
+        err.contains("cut short") && err.contains("without its footer"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("trace.parquet")).unwrap(),
         "earlier trace\n"
     );
     assert!(

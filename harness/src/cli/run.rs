@@ -333,12 +333,27 @@ fn failed_run(
     let rows = trace.rows();
     let trace_failed = trace.failed_path().to_path_buf();
     let control_failed = control.as_ref().map(|c| c.failed_path().to_path_buf());
-    // Dropped unfinished, each writer moves its rows to its `.failed.csv`.
-    drop(trace);
-    drop(control);
-    let mut kept = format!("{rows} trace rows in {}", trace_failed.display());
+    // Each writer moves its rows to its `.failed.csv` (`.failed.parquet`).
+    let trace_whole = trace.keep_failed();
+    let control_whole = control.is_none_or(|c| c.keep_failed());
+    let whole = trace_whole && control_whole;
+    let mut kept = if whole {
+        format!("{rows} trace rows in {}", trace_failed.display())
+    } else {
+        format!(
+            "what reached the disk of {rows} trace rows in {}",
+            trace_failed.display()
+        )
+    };
     if let Some(c) = &control_failed {
         kept.push_str(&format!(" and {}", c.display()));
+    }
+    if !whole {
+        kept.push_str(if trace_failed.extension().is_some_and(|e| e == "parquet") {
+            " (a write failed, so the file is cut short: a Parquet file without its footer, which readers cannot open)"
+        } else {
+            " (a write failed, so the file is cut short: its last line may be incomplete)"
+        });
     }
     let interrupted = matches!(error, HarnessError::Interrupted { .. });
     let record = serde_json::json!({
@@ -348,6 +363,8 @@ fn failed_run(
         "status": if interrupted { "interrupted" } else { "failed" },
         "error": error.to_string(),
         "trace_rows": rows,
+        // False when a write failed: the kept files hold only what fit.
+        "kept_whole": whole,
         "kept": {
             "trace": trace_failed.display().to_string(),
             "control": control_failed.as_ref().map(|c| c.display().to_string()),
