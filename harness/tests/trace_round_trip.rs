@@ -416,4 +416,19 @@ fn diff_plot_and_replay_read_parquet_as_csv() {
     let (a, b) = (page(&csv), page(&parquet));
     assert!(a.contains("\"dir\":DIR"));
     assert!(a == b, "the replay pages differ");
+    // One run of each format overlaid in one page: the same run, so no difference.
+    let both = dir.path().join("both.html");
+    let said = std::process::Command::new(env!("CARGO_BIN_EXE_slung"))
+        .arg("replay")
+        .args([&csv, &parquet])
+        .arg("--out")
+        .arg(&both)
+        .output()
+        .unwrap();
+    assert!(
+        said.status.success(),
+        "{}",
+        String::from_utf8_lossy(&said.stderr)
+    );
+    assert!(both.is_file());
 }
