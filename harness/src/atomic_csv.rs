@@ -446,7 +446,7 @@ fn write_parquet_blocks(
             }
             rows += 1;
             if rows == group_rows {
-                write_group(&mut writer, &mut columns).map_err(std::io::Error::other)?;
+                write_group(&mut writer, &mut columns).map_err(io_error)?;
                 writer.inner_mut().flush()?;
                 start_writeback(writer.inner_mut().get_ref());
                 rows = 0;
@@ -456,11 +456,26 @@ fn write_parquet_blocks(
         let _ = recycle.try_send(block);
     }
     if rows > 0 {
-        write_group(&mut writer, &mut columns).map_err(std::io::Error::other)?;
+        write_group(&mut writer, &mut columns).map_err(io_error)?;
     }
-    let file = writer.into_inner().map_err(std::io::Error::other)?;
+    let file = writer.into_inner().map_err(io_error)?;
     let file = file.into_inner().map_err(|e| e.into_error())?;
     file.sync_all()
+}
+
+/// The I/O error under a Parquet error when there is one (a full disk: "No space left on
+/// device", not the crate's "External: No space left on device"), the Parquet error
+/// itself otherwise.
+fn io_error(e: parquet::errors::ParquetError) -> std::io::Error {
+    match e {
+        parquet::errors::ParquetError::External(inner) => {
+            match inner.downcast::<std::io::Error>() {
+                Ok(io) => *io,
+                Err(other) => std::io::Error::other(other),
+            }
+        }
+        other => std::io::Error::other(other),
+    }
 }
 
 /// Writes `columns` as one row group and empties them.

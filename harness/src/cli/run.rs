@@ -376,7 +376,11 @@ fn failed_run(
     } else {
         kept.push_str(&format!(", the record in {}", record_path.display()));
     }
-    let untouched = format!("{} was not touched", trace_path.display());
+    let untouched = if trace_path.exists() {
+        format!("{} was not touched", trace_path.display())
+    } else {
+        format!("there was no earlier {}", trace_path.display())
+    };
     match error {
         e @ HarnessError::Interrupted { .. } => {
             eprintln!("{}: {e}; kept {kept}; {untouched}", o.source.display());
