@@ -361,29 +361,34 @@ impl Drop for SmallDisk {
     }
 }
 
-#[test]
-fn a_full_disk_is_an_error_naming_the_file_and_loses_nothing() {
-    let Some(disk) = SmallDisk::mount("32m") else {
-        return;
-    };
+/// Runs `slung run SCENARIO --plant rapier --out DIR [extra…]` on a 32 MB tmpfs
+/// holding an earlier `trace.<ext>`, fills the disk with another file once the run's
+/// hidden `.trace.partial.<ext>` exists, and checks what holds for every format: exit 2
+/// without a panic, "No space left on device" naming the partial file, the earlier
+/// trace untouched, no hidden file left. Returns stderr, or None where no tmpfs can be
+/// mounted.
+fn run_onto_a_full_disk(scenario: &str, extra: &[&str], ext: &str) -> Option<String> {
+    let disk = SmallDisk::mount("32m")?;
     let root = disk.dir.path();
     let out = root.join("out");
     std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("trace.csv"), "earlier trace\n").unwrap();
+    let earlier = out.join(format!("trace.{ext}"));
+    std::fs::write(&earlier, "earlier trace\n").unwrap();
     let dir = tempfile::tempdir().unwrap();
-    // About 1,200 rows of ≈ 350 values: within the free space when it starts.
-    let sc = write(dir.path(), "box.toml", &box_closed_loop(1.2));
-    let mut child = spawn(&[
+    let sc = write(dir.path(), "full.toml", scenario);
+    let mut args = vec![
         "run",
         sc.to_str().unwrap(),
         "--plant",
         "rapier",
         "--out",
         out.to_str().unwrap(),
-    ]);
-    wait_for(&out.join(".trace.partial.csv"), 0, &mut child);
-    // Then something else fills the disk, while the run goes on writing (its writer
-    // thread hands over a block every 11 rows here): as much as fits.
+    ];
+    args.extend_from_slice(extra);
+    let mut child = spawn(&args);
+    wait_for(&out.join(format!(".trace.partial.{ext}")), 0, &mut child);
+    // Then something else fills the disk, while the run goes on writing: as much as
+    // fits.
     {
         use std::io::Write;
         let mut filler = std::fs::File::create(root.join("filler")).unwrap();
@@ -398,25 +403,35 @@ fn a_full_disk_is_an_error_naming_the_file_and_loses_nothing() {
         }
     }
     let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(!err.contains("panicked"), "{err}");
     assert!(
-        err.contains("No space left on device") && err.contains("partial.csv"),
-        "{err}"
-    );
-    assert!(
-        err.contains("what reached the disk") && err.contains("cut short"),
+        err.contains("No space left on device") && err.contains(&format!("partial.{ext}")),
         "{err}"
     );
     assert_eq!(
-        std::fs::read_to_string(out.join("trace.csv")).unwrap(),
+        std::fs::read_to_string(&earlier).unwrap(),
         "earlier trace\n"
     );
     assert!(
         hidden_partials(&out).is_empty(),
         "{:?}",
         hidden_partials(&out)
+    );
+    Some(err)
+}
+
+#[test]
+fn a_full_disk_is_an_error_naming_the_file_and_loses_nothing() {
+    // About 1,200 rows of ≈ 350 values: within the free space when it starts; the
+    // writer thread hands over a block every 11 rows here.
+    let Some(err) = run_onto_a_full_disk(&box_closed_loop(1.2), &[], "csv") else {
+        return;
+    };
+    assert!(
+        err.contains("what reached the disk") && err.contains("cut short"),
+        "{err}"
     );
 }
 
@@ -424,61 +439,15 @@ fn a_full_disk_is_an_error_naming_the_file_and_loses_nothing() {
 /// naming the file, the earlier trace.parquet is untouched and no partial file is left.
 #[test]
 fn a_full_disk_under_parquet_is_an_error_naming_the_file_and_loses_nothing() {
-    let Some(disk) = SmallDisk::mount("32m") else {
-        return;
-    };
-    let root = disk.dir.path();
-    let out = root.join("out");
-    std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("trace.parquet"), "earlier trace\n").unwrap();
-    let dir = tempfile::tempdir().unwrap();
     // 10,001 rows of 83 values (6.6 MB): row groups of 1,579 rows, about one a second
     // on the rapier plant.
-    let sc = write(dir.path(), "hover.toml", &swing(10.0, 0.001));
-    let mut child = spawn(&[
-        "run",
-        sc.to_str().unwrap(),
-        "--plant",
-        "rapier",
-        "--format",
-        "parquet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    wait_for(&out.join(".trace.partial.parquet"), 0, &mut child);
-    {
-        use std::io::Write;
-        let mut filler = std::fs::File::create(root.join("filler")).unwrap();
-        let chunk = vec![0u8; 1 << 16];
-        loop {
-            match filler.write(&chunk) {
-                Ok(0) => break,
-                Ok(_) => {}
-                Err(e) if e.raw_os_error() == Some(libc::ENOSPC) => break,
-                Err(e) => panic!("filling the disk: {e}"),
-            }
-        }
-    }
-    let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
-    assert!(
-        err.contains("No space left on device") && err.contains("partial.parquet"),
-        "{err}"
-    );
+    let Some(err) = run_onto_a_full_disk(&swing(10.0, 0.001), &["--format", "parquet"], "parquet")
+    else {
+        return;
+    };
     assert!(
         err.contains("cut short") && err.contains("without its footer"),
         "{err}"
-    );
-    assert_eq!(
-        std::fs::read_to_string(out.join("trace.parquet")).unwrap(),
-        "earlier trace\n"
-    );
-    assert!(
-        hidden_partials(&out).is_empty(),
-        "{:?}",
-        hidden_partials(&out)
     );
 }
 
