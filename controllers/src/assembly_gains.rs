@@ -9,7 +9,8 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::assembly_linearization::AssemblyLinearization;
 use crate::gain_design::{
-    is_hurwitz, lqr, pbh_matrix, pbh_test, spectral_abscissa, Controllability, DesignError, Lqr,
+    is_hurwitz, lqr_with_pbh, pbh_matrix, pbh_test, spectral_abscissa, Controllability,
+    DesignError, Lqr,
 };
 
 /// The largest acceptable excursion of each quantity, for Bryson's rule
@@ -116,7 +117,9 @@ impl AssemblyGains {
         // Stabilisability first, by PBH: a marginal uncontrollable mode (the rod's spin)
         // can slip through the Riccati solver's Hurwitz check, whose eigenvalues of a
         // Jordan block at 0 are only determined to ~√ε.
-        let marginal: Vec<String> = uncontrollable_modes(lin, 1e-10)?
+        let (a, bu) = lin.state_space();
+        let pbh = pbh_test(&a, &bu, 1e-10)?;
+        let marginal: Vec<String> = modes_of(lin, &a, &bu, &pbh)
             .iter()
             .filter(|m| m.lambda.re > -1e-6)
             .map(|m| {
@@ -132,9 +135,9 @@ impl AssemblyGains {
                 marginal.join("; ")
             )));
         }
-        let (a, bu) = lin.state_space();
         let (q, r) = scales.matrices(lin);
-        let design = lqr(&a, &bu, &q, &r)?;
+        // The PBH test above serves the LQR's own stabilisability check too.
+        let design = lqr_with_pbh(&a, &bu, &q, &r, &pbh)?;
         let d = lin.dim();
         let m = bu.ncols();
         let gains = Self {
@@ -216,6 +219,18 @@ pub fn uncontrollable_modes(
 ) -> Result<Vec<UncontrollableMode>, DesignError> {
     let (a, bu) = lin.state_space();
     let pbh = pbh_test(&a, &bu, rel_tol)?;
+    Ok(modes_of(lin, &a, &bu, &pbh))
+}
+
+/// [`uncontrollable_modes`] from the PBH test `pbh` of (A, B_u) = `lin.state_space()`, at
+/// its tolerance.
+fn modes_of(
+    lin: &AssemblyLinearization,
+    a: &DMatrix<f64>,
+    bu: &DMatrix<f64>,
+    pbh: &Controllability,
+) -> Vec<UncontrollableMode> {
+    let rel_tol = pbh.tolerance;
     let mut clusters: Vec<Vec<Complex<f64>>> = Vec::new();
     for l in pbh.uncontrollable() {
         match clusters
@@ -231,7 +246,7 @@ pub fn uncontrollable_modes(
     let mut out = Vec::new();
     for c in clusters {
         let lambda = c.iter().sum::<Complex<f64>>() / c.len() as f64;
-        let svd = pbh_matrix(&a, &bu, lambda).svd(true, false);
+        let svd = pbh_matrix(a, bu, lambda).svd(true, false);
         let u = svd.u.expect("requested");
         for (k, s) in svd.singular_values.iter().enumerate() {
             if *s <= rel_tol * scale {
@@ -248,7 +263,7 @@ pub fn uncontrollable_modes(
             }
         }
     }
-    Ok(out)
+    out
 }
 
 /// The eigenvalues of the linearised closed loop 𝔸, sorted by decreasing real part
@@ -408,8 +423,8 @@ impl AssemblyIntegral {
     /// 0.65 at 30, 0.62 at 100, where max |Im λ/Re λ| has grown from 4.5 to 23), so the
     /// maximiser would buy the last few per cent of rate with lightly damped modes.
     ///
-    /// An error when no k_z of the grid gives a computable rate (the eigenvalues of the
-    /// augmented loop did not converge: seen on the 103-state loop of the four-vehicle,
+    /// An error when a k_z of the grid gives no computable rate (the eigenvalues of the
+    /// augmented loop did not converge: seen on the 104-state loop of the four-vehicle,
     /// five-link box, where nalgebra's Schur iteration does not converge even balanced).
     pub fn best_gain(
         &self,
@@ -427,15 +442,21 @@ impl AssemblyIntegral {
                 (lk, rate(lk))
             })
             .collect();
-        let top = grid.iter().map(|g| g.1).fold(f64::NEG_INFINITY, f64::max);
-        if !top.is_finite() {
+        // A knee read off a grid with holes is no knee: the maximum may sit in a hole. (On
+        // the box, whether one of the 41 converges depends on the last bits of the gains:
+        // none did, then k_z = 10^1.3 alone did after the Riccati solve's stopping rule
+        // changed P by 5e-12.)
+        let computed = grid.iter().filter(|g| g.1.is_finite()).count();
+        if computed < grid.len() {
             return Err(format!(
                 "the decay rate of the linearised loop with the integral ({} states) could \
-                 not be computed for any k_z in [10⁻², 10²] (its eigenvalues did not \
-                 converge); give k_z",
-                lin.b.nrows() * 2 + lin.b.ncols()
+                 be computed for {computed} of the {} values of k_z in [10⁻², 10²] (the \
+                 eigenvalues of the others did not converge), so its knee is unknown; give k_z",
+                lin.b.nrows() * 2 + lin.b.ncols(),
+                grid.len()
             ));
         }
+        let top = grid.iter().map(|g| g.1).fold(f64::NEG_INFINITY, f64::max);
         let target = 0.9 * top;
         let Some(k) = grid.iter().position(|g| g.1 >= target) else {
             return Err("the decay rate's maximum is not on its grid".into());

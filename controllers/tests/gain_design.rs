@@ -5,7 +5,7 @@ use nalgebra::DMatrix;
 use proptest::prelude::*;
 use slung_controllers::gain_design::{
     care, care_residual, is_hurwitz, lqr, lyapunov, lyapunov_residual, min_symmetric_eigenvalue,
-    pbh_test, spectral_abscissa, RiccatiOptions,
+    pbh_matrix, pbh_test, spectral_abscissa, RiccatiOptions,
 };
 
 fn matrix(n: usize, m: usize, range: f64) -> impl Strategy<Value = DMatrix<f64>> {
@@ -68,6 +68,28 @@ proptest! {
         prop_assert!(min_symmetric_eigenvalue(&p) > -1e-10 * p.norm(), "P not PSD");
         let l = lqr(&a, &b, &q, &r).unwrap();
         prop_assert!(is_hurwitz(&l.closed_loop), "A − BK not Hurwitz: {}", spectral_abscissa(&l.closed_loop));
+    }
+
+    /// The PBH margin of the second eigenvalue of a conjugate pair is its partner's (one
+    /// SVD per pair): it must be the margin that an SVD of [A − λI, B] at that eigenvalue
+    /// returns, to the bit, and every complex eigenvalue must find its partner.
+    #[test]
+    fn pbh_margins_equal_one_svd_per_eigenvalue(
+        (a, b) in (2usize..=9, 1usize..=3).prop_flat_map(|(n, m)| {
+            (matrix(n, n, 2.0), matrix(n, m.min(n), 2.0))
+        })
+    ) {
+        let c = pbh_test(&a, &b, 1e-9).unwrap();
+        prop_assert_eq!(c.eigenvalues.len(), a.nrows());
+        let scale = (a.norm_squared() + b.norm_squared()).sqrt();
+        for e in &c.eigenvalues {
+            let s = pbh_matrix(&a, &b, e.lambda).singular_values();
+            let direct = s.iter().copied().fold(f64::INFINITY, f64::min) / scale;
+            prop_assert_eq!(e.margin.to_bits(), direct.to_bits(), "λ = {}", e.lambda);
+            if e.lambda.im != 0.0 {
+                prop_assert!(c.eigenvalues.iter().any(|f| f.lambda == e.lambda.conj()));
+            }
+        }
     }
 }
 

@@ -13,7 +13,9 @@ pub use controllability::{
     controllability_matrix, kalman_rank, pbh_matrix, pbh_test, Controllability, PbhEigenvalue,
 };
 pub use lyapunov::{lyapunov, lyapunov_residual, sylvester_quasi_triangular};
-pub use riccati::{care, care_residual, lqr, Lqr, RiccatiOptions};
+pub use riccati::{
+    care, care_residual, lqr, lqr_with_pbh, Lqr, RiccatiOptions, STABILISABILITY_TOLERANCE,
+};
 
 use nalgebra::DMatrix;
 use thiserror::Error;

@@ -14,7 +14,10 @@
 //!    Lyapunov equation (A − BK)ᵀP⁺ + P⁺(A − BK) = −(Q + KᵀRK) and repeat. Each step is a
 //!    Bartels–Stewart solve; the iteration is monotone and quadratically convergent from
 //!    any stabilising gain, so it polishes the sign-function result to round-off and
-//!    certifies that P is the stabilising solution (A − BK stays Hurwitz).
+//!    certifies that P is the stabilising solution (A − BK stays Hurwitz). It stops when
+//!    P changes by less than 1e-14, or when a change below 1e-8 fails to halve (the
+//!    round-off floor of a large P, ~1e-12 for the Ch. 4 box), and then accepts P by its
+//!    residual.
 //!
 //! Why not the others: an ordered Hamiltonian Schur method needs eigenvalue reordering,
 //! which nalgebra does not provide; Newton–Kleinman alone needs a stabilising start, which
@@ -23,7 +26,7 @@
 
 use nalgebra::DMatrix;
 
-use super::{check_finite, is_hurwitz, lyapunov, DesignError};
+use super::{check_finite, is_hurwitz, lyapunov, Controllability, DesignError};
 
 /// Iteration limits of [`care`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,6 +48,10 @@ impl Default for RiccatiOptions {
         }
     }
 }
+
+/// A relative change of P below which a Newton–Kleinman step that fails to halve the
+/// previous change counts as round-off (quadratic convergence would square it).
+const NEWTON_ROUND_OFF: f64 = 1e-8;
 
 /// An LQR design: the gain K of u = −Kz minimising ∫ zᵀQz + uᵀRu dt.
 #[derive(Clone, Debug)]
@@ -186,6 +193,7 @@ pub fn care(
 
     // Stage 2: Newton–Kleinman.
     let mut polished = false;
+    let mut previous_change = f64::INFINITY;
     for _ in 0..options.max_newton_steps {
         let k = &r_inv * b.transpose() * &p;
         let ac = a - b * &k;
@@ -208,6 +216,14 @@ pub fn care(
             polished = true;
             break;
         }
+        // Near the solution each step squares the error, so a small change that no
+        // longer halves is round-off, which more steps only stir: stop, and accept by the
+        // residual below. (The Ch. 4 box's 92-state P moved by 3e-12–6e-12 at every one
+        // of the 30 steps the limit allowed, from the first on: 0.25 s of a 0.7 s run.)
+        if change < NEWTON_ROUND_OFF && change > 0.5 * previous_change {
+            break;
+        }
+        previous_change = change;
     }
     if !polished {
         // Round-off can keep the last digit moving; accept when the residual is small.
@@ -238,11 +254,35 @@ pub fn lqr(
 ) -> Result<Lqr, DesignError> {
     check_sizes(a, b, q, r)?;
     let pbh = super::controllability::pbh_test(a, b, STABILISABILITY_TOLERANCE)?;
+    lqr_with_pbh(a, b, q, r, &pbh)
+}
+
+/// [`lqr`] for a caller that has already run the PBH test of (A, B) (at any tolerance:
+/// only its margins are read, against [`STABILISABILITY_TOLERANCE`]), so that the test,
+/// the costliest step of a large design (two thirds of the Ch. 4 box's), runs once.
+pub fn lqr_with_pbh(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    pbh: &Controllability,
+) -> Result<Lqr, DesignError> {
+    check_sizes(a, b, q, r)?;
+    if pbh.eigenvalues.len() != a.nrows() {
+        return Err(DesignError::Dimension(format!(
+            "a PBH test of {} eigenvalues for A {:?}",
+            pbh.eigenvalues.len(),
+            a.shape()
+        )));
+    }
     let scale = a.norm().max(f64::MIN_POSITIVE);
     let bad: Vec<String> = pbh
         .eigenvalues
         .iter()
-        .filter(|e| e.margin <= pbh.tolerance && e.lambda.re >= -STABILISABILITY_TOLERANCE * scale)
+        .filter(|e| {
+            e.margin <= STABILISABILITY_TOLERANCE
+                && e.lambda.re >= -STABILISABILITY_TOLERANCE * scale
+        })
         .map(|e| format!("{:.3e}{:+.3e}i", e.lambda.re, e.lambda.im))
         .collect();
     if !bad.is_empty() {
