@@ -24,10 +24,18 @@
 //! bias Ch. 3 found in the plain linear prediction cannot arise. Away from equilibria d̂
 //! lags by about τ, and the attitude feedback absorbs the difference. d̂ is held constant
 //! for 𝐱⃛.
+//!
+//! **In 𝐌⁻¹ coordinates.** Every prediction needs d̂ only as 𝐌⁻¹d̂, and 𝐌⁻¹𝐩 = 𝐱̇, so the
+//! estimate is kept as ê = 𝐌⁻¹d̂, formed from ê_raw = (𝐱̇_k − 𝐱̇_{k−1})/Δt −
+//! (𝐌⁻¹𝐁δū − ½(𝐌⁻¹𝐆𝐱_k + 𝐌⁻¹𝐆𝐱_{k−1})) with 𝐌⁻¹𝐁 and 𝐌⁻¹𝐆 formed once, and filtered
+//! the same way (the filter is linear, so ê is 𝐌⁻¹ of the d̂ above): then
+//! 𝐱̈ = 𝐌⁻¹𝐁δu + ê − 𝐌⁻¹𝐆𝐱 and 𝐱⃛ = 𝐌⁻¹𝐁δu̇ − 𝐌⁻¹𝐆𝐱̇. The same algebra, with 9.2k
+//! multiply-adds a step instead of 17.7k for the 4 × 5-link box (D = 46): no product
+//! with 𝐌, one with 𝐌⁻¹𝐆 per 𝐱 instead of 𝐆 twice and 𝐌⁻¹ once.
 
 use std::sync::Arc;
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 use slung_geometry::{ErrorWeight, Mat3, Vec3};
 use slung_models::PayloadAssembly;
 use slung_plant::{AssemblyState, Input};
@@ -96,21 +104,22 @@ impl Default for AssemblyPrediction {
     }
 }
 
-/// The previous step as the residual estimator needs it.
+/// The previous step as the residual estimator needs it (in 𝐌⁻¹ coordinates: module
+/// docs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ResidualSample {
     /// t, s.
     pub t: f64,
-    /// 𝐩 = 𝐌𝐱̇.
-    pub p: DVector<f64>,
-    /// 𝐱.
-    pub x: DVector<f64>,
+    /// 𝐱̇ = 𝐌⁻¹𝐩.
+    pub x_dot: DVector<f64>,
+    /// 𝐌⁻¹𝐆𝐱.
+    pub minv_g_x: DVector<f64>,
     /// fᵢ commanded at t (held until the next step), N.
     pub f: Vec<f64>,
     /// Rᵢe₃ at t.
     pub b3: Vec<Vec3>,
-    /// d̂ at t.
-    pub d_hat: DVector<f64>,
+    /// ê = 𝐌⁻¹d̂ at t.
+    pub minv_d_hat: DVector<f64>,
 }
 
 /// Own state: eᵤ ∈ ℝ³ⁿ, e_Iᵢ, and the last residual sample (a discrete update, copied
@@ -146,6 +155,9 @@ pub struct PayloadAssemblyController {
     pub attitude: AssemblyAttitudeGains,
     /// How 𝐱̈ is predicted.
     pub prediction: AssemblyPrediction,
+    /// 𝐌⁻¹𝐁 and 𝐌⁻¹𝐆 of `lin`, formed once (module docs).
+    minv_b: DMatrix<f64>,
+    minv_g: DMatrix<f64>,
 }
 
 fn to3(v: &DVector<f64>, i: usize) -> Vec3 {
@@ -180,7 +192,11 @@ impl PayloadAssemblyController {
             }
         }
         let heading: Arc<dyn HeadingReference> = Arc::new(FixedHeading(Vec3::x()));
+        let minv_b = &lin.m_inv * &lin.b;
+        let minv_g = &lin.m_inv * &lin.g;
         Ok(Self {
+            minv_b,
+            minv_g,
             name: if integral.is_some() {
                 "assembly-integral".into()
             } else {
@@ -314,39 +330,40 @@ impl ControlLaw for PayloadAssemblyController {
             .collect();
         let f: Vec<f64> = (0..n).map(|i| -a0[i].dot(&b3[i])).collect();
 
-        // 𝐱̈ predicted with the residual estimate d̂.
-        let p = self.momentum(&xd);
+        // 𝐱̈ predicted with the residual estimate ê = 𝐌⁻¹d̂ (module docs).
+        let minv_g_x = &self.minv_g * &x;
+        let minv_b = |forces: &[Vec3]| &self.minv_b * AssemblyLinearization::stacked_forces(forces);
         let du: Vec<Vec3> = (0..n).map(|i| -b3[i] * f[i] - u_star[i]).collect();
-        let (d_hat, sample) = match self.prediction {
+        let (minv_d_hat, sample) = match self.prediction {
             AssemblyPrediction::LinearModel => (DVector::zeros(d), None),
             AssemblyPrediction::MomentumResidual { tau } => {
-                let d_hat = match &own.sample {
+                let minv_d_hat = match &own.sample {
                     Some(prev) if t > prev.t => {
                         let h = t - prev.t;
                         let du_bar: Vec<Vec3> = (0..n)
                             .map(|i| -(prev.b3[i] + b3[i]) * (0.5 * prev.f[i]) - u_star[i])
                             .collect();
-                        let x_bar = (&x + &prev.x) * 0.5;
-                        let raw = (&p - &prev.p) / h
-                            - (self.lin.generalized_force(&du_bar) - &self.lin.g * x_bar);
+                        // 𝐌⁻¹ of (𝐩_k − 𝐩_{k−1})/Δt − (𝐁δū − 𝐆𝐱̄), 𝐱̄ the mean of 𝐱.
+                        let minv_g_x_bar = (&minv_g_x + &prev.minv_g_x) * 0.5;
+                        let raw = (&xd - &prev.x_dot) / h - (minv_b(&du_bar) - minv_g_x_bar);
                         let alpha = if tau > 0.0 { (h / tau).min(1.0) } else { 1.0 };
-                        &prev.d_hat + (raw - &prev.d_hat) * alpha
+                        &prev.minv_d_hat + (raw - &prev.minv_d_hat) * alpha
                     }
-                    Some(prev) => prev.d_hat.clone(),
+                    Some(prev) => prev.minv_d_hat.clone(),
                     None => DVector::zeros(d),
                 };
                 let s = ResidualSample {
                     t,
-                    p: p.clone(),
-                    x: x.clone(),
+                    x_dot: xd.clone(),
+                    minv_g_x: minv_g_x.clone(),
                     f: f.clone(),
                     b3: b3.clone(),
-                    d_hat: d_hat.clone(),
+                    minv_d_hat: minv_d_hat.clone(),
                 };
-                (d_hat, Some(s))
+                (minv_d_hat, Some(s))
             }
         };
-        let x_dd = &self.lin.m_inv * (self.lin.generalized_force(&du) + &d_hat - &self.lin.g * &x);
+        let x_dd = minv_b(&du) + &minv_d_hat - &minv_g_x;
         let mut z_dot = DVector::<f64>::zeros(2 * d);
         z_dot.rows_mut(0, d).copy_from(&xd);
         z_dot.rows_mut(d, d).copy_from(&x_dd);
@@ -365,7 +382,7 @@ impl ControlLaw for PayloadAssemblyController {
         let du_dot: Vec<Vec3> = (0..n)
             .map(|i| -b3[i] * f_dot[i] - b3_dot[i] * f[i])
             .collect();
-        let x_ddd = &self.lin.m_inv * (self.lin.generalized_force(&du_dot) - &self.lin.g * &xd);
+        let x_ddd = minv_b(&du_dot) - &self.minv_g * &xd;
         let pd2 = &self.gains.kx * &x_dd + &self.gains.kxdot * &x_ddd;
         let sat2 = e_ddot.component_mul(&mask);
 

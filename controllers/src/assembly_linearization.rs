@@ -429,15 +429,20 @@ impl AssemblyLinearization {
         Vec3::new(du[3 * i], du[3 * i + 1], du[3 * i + 2])
     }
 
-    /// A generalised-force vector 𝐁 applied to per-vehicle forces `forces`.
-    pub fn generalized_force(&self, forces: &[Vec3]) -> DVector<f64> {
+    /// The stacked δu ∈ ℝ³ⁿ of per-vehicle forces (the inverse of [`Self::vehicle_force`]).
+    pub fn stacked_forces(forces: &[Vec3]) -> DVector<f64> {
         let mut u = DVector::<f64>::zeros(3 * forces.len());
         for (i, f) in forces.iter().enumerate() {
             u[3 * i] = f.x;
             u[3 * i + 1] = f.y;
             u[3 * i + 2] = f.z;
         }
-        &self.b * u
+        u
+    }
+
+    /// A generalised-force vector 𝐁 applied to per-vehicle forces `forces`.
+    pub fn generalized_force(&self, forces: &[Vec3]) -> DVector<f64> {
+        &self.b * Self::stacked_forces(forces)
     }
 }
 
