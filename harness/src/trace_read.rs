@@ -54,6 +54,18 @@ impl Trace {
         let cannot = |e: std::io::Error| {
             HarnessError::Other(format!("{}: cannot read the trace: {e}", path.display()))
         };
+        if path.is_dir() {
+            // A run directory where a trace was meant (`slung plot` and `replay` take
+            // one, `slung diff` takes files): say which file it holds.
+            let held = match table_in(path, "trace") {
+                Ok(Some(t)) => format!("; the trace in it is {}", t.display()),
+                _ => String::new(),
+            };
+            return Err(HarnessError::Other(format!(
+                "{}: a directory, not a trace file{held}",
+                path.display()
+            )));
+        }
         let mut file = std::fs::File::open(path).map_err(cannot)?;
         let mut magic = [0u8; 4];
         let parquet = match file.read_exact(&mut magic) {

@@ -58,6 +58,38 @@ fn a_difference_names_the_first_divergence_and_exits_1() {
 }
 
 #[test]
+fn a_run_directory_is_refused_with_the_trace_it_holds() {
+    let d = tempfile::tempdir().unwrap();
+    let run_dir = d.path().join("run");
+    std::fs::create_dir(&run_dir).unwrap();
+    let trace = write(&run_dir, "trace.csv", A);
+    let o = slung(&["diff", run_dir.to_str().unwrap(), trace.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&format!(
+            "{}: a directory, not a trace file; the trace in it is {}",
+            run_dir.display(),
+            trace.display()
+        )),
+        "{err}"
+    );
+    // An empty directory: no file to point at.
+    let empty = d.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let o = slung(&["diff", trace.to_str().unwrap(), empty.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&format!(
+            "{}: a directory, not a trace file",
+            empty.display()
+        )) && !err.contains("the trace in it"),
+        "{err}"
+    );
+}
+
+#[test]
 fn relative_tolerance_scales_with_the_values() {
     let d = tempfile::tempdir().unwrap();
     let b = "t,q.x,q.y\n0,0,1\n0.1,0.5005,1\n0.2,1.001,1\n";
