@@ -319,6 +319,31 @@ mod tests {
     }
 
     #[test]
+    fn lqr_with_a_given_pbh_test_is_lqr() {
+        // A damped oscillator and an integrator, two inputs.
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, -4.0, -0.1, 0.0, 0.0, 0.0, 0.0]);
+        let b = DMatrix::from_row_slice(3, 2, &[0.0, 0.0, 1.0, 0.0, 0.0, 1.0]);
+        let q = DMatrix::identity(3, 3);
+        let r = DMatrix::identity(2, 2);
+        let own = lqr(&a, &b, &q, &r).unwrap();
+        // A test run at another tolerance: only its margins are read.
+        let pbh = crate::gain_design::pbh_test(&a, &b, 1e-3).unwrap();
+        let given = lqr_with_pbh(&a, &b, &q, &r, &pbh).unwrap();
+        assert_eq!(own.k, given.k);
+        // A test of another pair does not fit.
+        let other = crate::gain_design::pbh_test(
+            &a.view((0, 0), (2, 2)).clone_owned(),
+            &b.rows(0, 2).clone_owned(),
+            1e-9,
+        )
+        .unwrap();
+        assert!(matches!(
+            lqr_with_pbh(&a, &b, &q, &r, &other),
+            Err(DesignError::Dimension(_))
+        ));
+    }
+
+    #[test]
     fn unstabilisable_pair_is_refused() {
         // An unstable mode that B cannot reach.
         let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1.0]);
