@@ -7,6 +7,7 @@
 //! names the uncontrollable modes.
 
 use nalgebra::{Complex, DMatrix};
+use rayon::prelude::*;
 
 use super::DesignError;
 
@@ -114,31 +115,46 @@ pub fn pbh_test(
     let scale = (a.norm_squared() + b.norm_squared())
         .sqrt()
         .max(f64::MIN_POSITIVE);
-    let eig = a.complex_eigenvalues();
-    let mut out: Vec<PbhEigenvalue> = Vec::with_capacity(n);
-    for lambda in eig.iter() {
-        // A is real, so [A − λ̄I, B] is the complex conjugate of [A − λI, B] and has the
-        // same singular values: the second of a conjugate pair (the eigensolver returns
-        // them as exact conjugates) takes its partner's margin instead of another SVD,
-        // which halves the cost of the test on the oscillatory models of Ch. 3–4 (43 of
-        // the 92 SVDs of the box). The SVD only adds, multiplies and takes moduli, each
-        // of which commutes with conjugation in floating point, so the margin is the one
-        // the SVD would return, to the bit (controllers/tests/gain_design.rs).
-        let partner = (lambda.im != 0.0)
-            .then(|| out.iter().find(|e| e.lambda == lambda.conj()))
-            .flatten();
-        let margin = match partner {
-            Some(e) => e.margin,
-            None => {
-                let s = pbh_matrix(a, b, *lambda).singular_values();
-                s.iter().copied().fold(f64::INFINITY, f64::min) / scale
-            }
-        };
-        out.push(PbhEigenvalue {
-            lambda: *lambda,
-            margin,
-        });
+    let eig: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
+    // A is real, so [A − λ̄I, B] is the complex conjugate of [A − λI, B] and has the same
+    // singular values: the second of a conjugate pair (the eigensolver returns them as
+    // exact conjugates) takes its partner's margin instead of another SVD, which halves
+    // the cost of the test on the oscillatory models of Ch. 3–4 (43 of the 92 SVDs of the
+    // box). The SVD only adds, multiplies and takes moduli, each of which commutes with
+    // conjugation in floating point, so the margin is the one the SVD would return, to
+    // the bit (controllers/tests/gain_design.rs).
+    let partner: Vec<Option<usize>> = (0..n)
+        .map(|i| {
+            let l = eig[i];
+            (l.im != 0.0)
+                .then(|| (0..i).find(|&j| eig[j] == l.conj()))
+                .flatten()
+        })
+        .collect();
+    // The SVDs left are independent: spread over the cores (rayon's pool, which a sweep
+    // already runs in), each margin the same bits whichever thread computes it.
+    let own: Vec<usize> = (0..n).filter(|&i| partner[i].is_none()).collect();
+    let computed: Vec<(usize, f64)> = own
+        .par_iter()
+        .map(|&i| {
+            let s = pbh_matrix(a, b, eig[i]).singular_values();
+            (i, s.iter().copied().fold(f64::INFINITY, f64::min) / scale)
+        })
+        .collect();
+    let mut margin = vec![f64::NAN; n];
+    for (i, m) in computed {
+        margin[i] = m;
     }
+    for i in 0..n {
+        if let Some(j) = partner[i] {
+            margin[i] = margin[j];
+        }
+    }
+    let out: Vec<PbhEigenvalue> = eig
+        .iter()
+        .zip(margin)
+        .map(|(&lambda, margin)| PbhEigenvalue { lambda, margin })
+        .collect();
     Ok(Controllability {
         eigenvalues: out,
         tolerance: rel_tol,

@@ -123,7 +123,21 @@ fn verdict_counts(rows: &[Vec<String>], header: &[String]) -> (usize, usize, usi
 /// Runs `sweep` as `options` say and writes its tables; the table holds the rows of
 /// every case of the shard, those found in the folder (with `resume`) and those run.
 pub fn run(sweep: &Sweep, options: &SweepOptions) -> Result<SweepSummary, HarnessError> {
-    let base = Base::load(sweep)?;
+    // `--jobs N` bounds every thread of the sweep, the gain design's too (its PBH test
+    // runs on rayon's pool: docs/controllers.md §4.4), so the base is loaded in the pool.
+    let pool = match options.jobs {
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| HarnessError::Other(format!("--jobs {n}: {e}")))?,
+        ),
+        None => None,
+    };
+    let base = match &pool {
+        Some(p) => p.install(|| Base::load(sweep))?,
+        None => Base::load(sweep)?,
+    };
     let all =
         cases::cases(sweep, options.shard).map_err(|m| HarnessError::scenario(&sweep.path, m))?;
     let out = &options.out;
@@ -219,12 +233,8 @@ pub fn run(sweep: &Sweep, options: &SweepOptions) -> Result<SweepSummary, Harnes
             bar.inc(1);
         });
     };
-    match options.jobs {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| HarnessError::Other(format!("--jobs {n}: {e}")))?
-            .install(work),
+    match &pool {
+        Some(p) => p.install(work),
         None => work(),
     }
     let wall = start.elapsed().as_secs_f64();
