@@ -59,32 +59,31 @@ fn a_difference_names_the_first_divergence_and_exits_1() {
 
 #[test]
 fn a_run_directory_is_refused_with_the_trace_it_holds() {
+    // `slung diff a b`, which must refuse with exit 2; its message.
+    let refused = |a: &Path, b: &Path| {
+        let o = slung(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        err
+    };
     let d = tempfile::tempdir().unwrap();
     let run_dir = d.path().join("run");
     std::fs::create_dir(&run_dir).unwrap();
     let trace = write(&run_dir, "trace.csv", A);
-    let o = slung(&["diff", run_dir.to_str().unwrap(), trace.to_str().unwrap()]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains(&format!(
-            "{}: a directory, not a trace file; the trace in it is {}",
-            run_dir.display(),
-            trace.display()
-        )),
-        "{err}"
+    let err = refused(&run_dir, &trace);
+    let said = format!(
+        "{}: a directory, not a trace file; the trace in it is {}",
+        run_dir.display(),
+        trace.display()
     );
+    assert!(err.contains(&said), "{err}");
     // An empty directory: no file to point at.
     let empty = d.path().join("empty");
     std::fs::create_dir(&empty).unwrap();
-    let o = slung(&["diff", trace.to_str().unwrap(), empty.to_str().unwrap()]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = refused(&trace, &empty);
+    let said = format!("{}: a directory, not a trace file", empty.display());
     assert!(
-        err.contains(&format!(
-            "{}: a directory, not a trace file",
-            empty.display()
-        )) && !err.contains("the trace in it"),
+        err.contains(&said) && !err.contains("the trace in it"),
         "{err}"
     );
 }
