@@ -259,11 +259,6 @@ impl PayloadAssemblyController {
         };
         Self::new(model, lin, x0_d, design.gains, int, attitude)
     }
-
-    /// The generalised momentum 𝐩 = 𝐌𝐱̇ of the linear model at a measured state.
-    pub fn momentum(&self, xdot: &DVector<f64>) -> DVector<f64> {
-        &self.lin.m * xdot
-    }
 }
 
 impl ControlLaw for PayloadAssemblyController {

@@ -439,11 +439,6 @@ impl AssemblyLinearization {
         }
         u
     }
-
-    /// A generalised-force vector 𝐁 applied to per-vehicle forces `forces`.
-    pub fn generalized_force(&self, forces: &[Vec3]) -> DVector<f64> {
-        &self.b * Self::stacked_forces(forces)
-    }
 }
 
 /// The printed 𝐆_Ω₀Ω₀ = Σ (m₀/n) g ρ̂ᵢê₃ of Prop. 4.2, for comparison with the derived
