@@ -128,21 +128,25 @@ fn what_cannot_be_a_trace_is_refused_naming_the_problem() {
     let none = Compression::UNCOMPRESSED;
     let req = Repetition::REQUIRED;
 
-    let p = file(&d, "null.parquet");
-    write(
-        &p,
-        &[
-            Column::Double("t", req, some(&t)),
-            Column::Double(
-                "q.x",
-                Repetition::OPTIONAL,
-                vec![Some(1.0), Some(2.0), None, Some(4.0)],
-            ),
-        ],
+    // `t` and an OPTIONAL `q.x` holding `values` in `groups` row groups: the error.
+    let with_nulls = |name: &str, values: Vec<Option<f64>>, groups: usize| {
+        let p = file(&d, name);
+        write(
+            &p,
+            &[
+                Column::Double("t", req, some(&t)),
+                Column::Double("q.x", Repetition::OPTIONAL, values),
+            ],
+            groups,
+            none,
+        );
+        error(&p)
+    };
+    let e = with_nulls(
+        "null.parquet",
+        vec![Some(1.0), Some(2.0), None, Some(4.0)],
         1,
-        none,
     );
-    let e = error(&p);
     assert!(
         e.contains("null.parquet")
             && e.contains("row 3")
@@ -152,21 +156,11 @@ fn what_cannot_be_a_trace_is_refused_naming_the_problem() {
     );
 
     // A null in the second of two row groups: the row counts from the file's start.
-    let p = file(&d, "null-later.parquet");
-    write(
-        &p,
-        &[
-            Column::Double("t", req, some(&t)),
-            Column::Double(
-                "q.x",
-                Repetition::OPTIONAL,
-                vec![Some(1.0), Some(2.0), Some(3.0), None],
-            ),
-        ],
+    let e = with_nulls(
+        "null-later.parquet",
+        vec![Some(1.0), Some(2.0), Some(3.0), None],
         2,
-        none,
     );
-    let e = error(&p);
     assert!(e.contains("row 4") && e.contains("`q.x`"), "{e}");
 
     let p = file(&d, "int.parquet");
