@@ -9,8 +9,8 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::assembly_linearization::AssemblyLinearization;
 use crate::gain_design::{
-    is_hurwitz, lqr_with_pbh, pbh_matrix, pbh_test, spectral_abscissa, Controllability,
-    DesignError, Lqr,
+    eigenvalues, is_hurwitz, lqr_with_pbh, pbh_matrix, pbh_test, pbh_test_second_order,
+    spectral_abscissa, Controllability, DesignError, Lqr, STABILISABILITY_TOLERANCE,
 };
 
 /// The largest acceptable excursion of each quantity, for Bryson's rule
@@ -116,9 +116,12 @@ impl AssemblyGains {
     ) -> Result<AssemblyDesign, DesignError> {
         // Stabilisability first, by PBH: a marginal uncontrollable mode (the rod's spin)
         // can slip through the Riccati solver's Hurwitz check, whose eigenvalues of a
-        // Jordan block at 0 are only determined to ~√ε.
+        // Jordan block at 0 are only determined to ~√ε. The second-order test certifies
+        // most modes by a half-size SVD (the full test was two thirds of the box's
+        // design); its margins are exact wherever the checks below and in
+        // `lqr_with_pbh` (at most STABILISABILITY_TOLERANCE) read them.
         let (a, bu) = lin.state_space();
-        let pbh = pbh_test(&a, &bu, 1e-10)?;
+        let pbh = pbh_test_second_order(&a, &bu, 1e-10, STABILISABILITY_TOLERANCE)?;
         let marginal: Vec<String> = modes_of(lin, &a, &bu, &pbh)
             .iter()
             .filter(|m| m.lambda.re > -1e-6)
@@ -282,12 +285,7 @@ pub fn closed_loop_eigenvalues(
             gains.kxdot.shape()
         ));
     }
-    let mut ev: Vec<Complex<f64>> = gains
-        .closed_loop(lin)
-        .complex_eigenvalues()
-        .iter()
-        .copied()
-        .collect();
+    let mut ev = eigenvalues(&gains.closed_loop(lin)).map_err(|e| e.to_string())?;
     ev.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
     match ev.first() {
         Some(l) if l.re.is_finite() && l.re < 0.0 => Ok(ev),

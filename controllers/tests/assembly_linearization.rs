@@ -505,3 +505,64 @@ fn integral_decay_rate_saturates_in_k_z_while_damping_is_lost() {
         "damping is not lost: {table:?}"
     );
 }
+
+/// The design's second-order PBH test against the full one on the thesis' models: the
+/// same eigenvalues, margins exact or certified lower bounds above the design's
+/// tolerance, the same uncontrollable modes (the rod's dropped spin has none left).
+#[test]
+fn second_order_pbh_agrees_with_the_full_test_on_the_assemblies() {
+    use slung_controllers::gain_design::{pbh_test, pbh_test_second_order};
+    let certify_above = slung_controllers::gain_design::STABILISABILITY_TOLERANCE;
+    for (model, free) in [
+        (thesis_box(), PayloadFreeAxis::None),
+        (asymmetric(), PayloadFreeAxis::None),
+        (rod(), PayloadFreeAxis::Axis(Vec3::x())),
+        (rod(), PayloadFreeAxis::None),
+    ] {
+        let lin = AssemblyLinearization::with_equilibrium(
+            &model,
+            EquilibriumThrust::minimum_norm(&model).unwrap(),
+            free,
+        )
+        .unwrap();
+        let (a, b) = lin.state_space();
+        let full = pbh_test(&a, &b, 1e-10).unwrap();
+        let fast = pbh_test_second_order(&a, &b, 1e-10, certify_above).unwrap();
+        let mut certified = 0;
+        for (e, f) in full.eigenvalues.iter().zip(&fast.eigenvalues) {
+            assert_eq!(e.lambda, f.lambda);
+            if e.margin.to_bits() != f.margin.to_bits() {
+                certified += 1;
+                assert!(f.margin > certify_above && f.margin <= e.margin * (1.0 + 1e-9));
+            }
+        }
+        println!(
+            "{} ({:?}): {} of {} margins certified; worst margin {:.2e}, worst certificate \
+             ratio {:.2e}",
+            model.name,
+            free,
+            certified,
+            full.eigenvalues.len(),
+            full.worst_margin(),
+            full.eigenvalues
+                .iter()
+                .zip(&fast.eigenvalues)
+                .map(|(e, f)| f.margin / e.margin)
+                .fold(f64::INFINITY, f64::min)
+        );
+        assert_eq!(full.uncontrollable(), fast.uncontrollable());
+        assert_eq!(full.is_controllable(), fast.is_controllable());
+        if free == PayloadFreeAxis::None && model.name == rod().name {
+            assert!(
+                !fast.is_controllable(),
+                "the rod's spin is not controllable"
+            );
+        } else {
+            // Most of the modes are certified: the design's saving.
+            assert!(
+                certified * 2 > full.eigenvalues.len(),
+                "{certified} certified"
+            );
+        }
+    }
+}

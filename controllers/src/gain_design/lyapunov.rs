@@ -34,7 +34,16 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, Desi
     if n == 0 {
         return Ok(DMatrix::zeros(0, 0));
     }
-    let (u, t) = Schur::new(a.clone()).unpack();
+    // Bounded, as every eigenvalue computation here (`super::eigenvalues`): nalgebra's
+    // unbounded Schur iteration can run forever.
+    let sweeps = super::SCHUR_SWEEPS_PER_DIMENSION * n;
+    let (u, t) = Schur::try_new(a.clone(), f64::EPSILON, sweeps)
+        .ok_or_else(|| {
+            DesignError::NoConvergence(format!(
+                "the Schur form of the {n}×{n} A: not within {sweeps} QR sweeps"
+            ))
+        })?
+        .unpack();
     let c = -(u.transpose() * q * &u);
     let y = sylvester_quasi_triangular(&t, &c)?;
     let p = &u * y * u.transpose();

@@ -10,14 +10,15 @@ mod lyapunov;
 mod riccati;
 
 pub use controllability::{
-    controllability_matrix, kalman_rank, pbh_matrix, pbh_test, Controllability, PbhEigenvalue,
+    controllability_matrix, kalman_rank, pbh_matrix, pbh_test, pbh_test_second_order,
+    Controllability, PbhEigenvalue,
 };
 pub use lyapunov::{lyapunov, lyapunov_residual, sylvester_quasi_triangular};
 pub use riccati::{
     care, care_residual, lqr, lqr_with_pbh, Lqr, RiccatiOptions, STABILISABILITY_TOLERANCE,
 };
 
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix};
 use thiserror::Error;
 
 /// Why a gain-design computation failed.
@@ -57,17 +58,60 @@ pub fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
     if !a.iter().all(|x| x.is_finite()) {
         return f64::NAN;
     }
-    let mut balanced = a.clone();
-    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut balanced);
-    let sweeps = SCHUR_SWEEPS_PER_DIMENSION * a.nrows().max(1);
-    match nalgebra::Schur::try_new(balanced, f64::EPSILON, sweeps) {
-        Some(s) => s
-            .complex_eigenvalues()
-            .iter()
-            .map(|l| l.re)
-            .fold(f64::NEG_INFINITY, f64::max),
+    match bounded_eigenvalues(balanced(a)) {
+        Some(ev) => ev.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max),
         None => f64::NAN,
     }
+}
+
+/// The eigenvalues of a square matrix: those of nalgebra's `complex_eigenvalues`, in its
+/// order and to its bits, when its Schur iteration converges within
+/// [`SCHUR_SWEEPS_PER_DIMENSION`] sweeps per dimension; else those of the balanced
+/// matrix (as [`spectral_abscissa`]); an error when neither converges or an entry is
+/// not finite. Why not `complex_eigenvalues` itself: its iteration has no bound and can
+/// run forever (see [`spectral_abscissa`]; a random 8 × 8 second-order model did too).
+pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, DesignError> {
+    if !a.iter().all(|x| x.is_finite()) {
+        return Err(DesignError::NonFinite(
+            "the matrix whose eigenvalues are needed",
+        ));
+    }
+    bounded_eigenvalues(a.clone())
+        .or_else(|| bounded_eigenvalues(balanced(a)))
+        .or_else(|| bounded_eigenvalues(reflected(&balanced(a))))
+        .ok_or_else(|| {
+            DesignError::NoConvergence(format!(
+                "the eigenvalues of a {}×{} matrix: no Schur form within {} QR sweeps",
+                a.nrows(),
+                a.ncols(),
+                SCHUR_SWEEPS_PER_DIMENSION * a.nrows().max(1)
+            ))
+        })
+}
+
+/// D⁻¹AD with D the Parlett–Reinsch balancing of A (the same eigenvalues).
+fn balanced(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut b = a.clone();
+    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
+    b
+}
+
+/// HAH with the Householder reflection H = I − 2vvᵀ/vᵀv of a fixed v with no zero or
+/// repeated entry (vₖ = 1 + k/n): an orthogonal similarity (the same eigenvalues) that
+/// breaks the zero and identity blocks of a second-order model, on which the QR
+/// iteration without exceptional shifts can cycle.
+fn reflected(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = a.nrows();
+    let v = nalgebra::DVector::from_fn(n, |k, _| 1.0 + k as f64 / n as f64);
+    let h = DMatrix::identity(n, n) - &v * v.transpose() * (2.0 / v.norm_squared());
+    &h * a * &h
+}
+
+/// The eigenvalues from a Schur form found within the sweep bound, or None.
+fn bounded_eigenvalues(a: DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let sweeps = SCHUR_SWEEPS_PER_DIMENSION * a.nrows().max(1);
+    nalgebra::Schur::try_new(a, f64::EPSILON, sweeps)
+        .map(|s| s.complex_eigenvalues().iter().copied().collect())
 }
 
 /// True when every eigenvalue of `a` has a negative real part.

@@ -135,9 +135,12 @@ pub(crate) fn condition(
 }
 
 /// The eigenvalues of the closed loop `a`, slowest first (decreasing real part, then
-/// imaginary part), the order [`slung_controllers::closed_loop_eigenvalues`] gives them.
+/// imaginary part), the order [`slung_controllers::closed_loop_eigenvalues`] gives them;
+/// NaN in place of each when they cannot be computed (a non-finite entry, or no
+/// convergence), which fails every condition on them.
 pub(crate) fn closed_loop_spectrum(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
-    let mut ev: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
+    let mut ev = slung_controllers::gain_design::eigenvalues(a)
+        .unwrap_or_else(|_| vec![Complex::new(f64::NAN, f64::NAN); a.nrows()]);
     ev.sort_by(|x, y| y.re.total_cmp(&x.re).then(y.im.total_cmp(&x.im)));
     ev
 }
