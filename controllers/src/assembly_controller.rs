@@ -46,6 +46,7 @@ use crate::attitude::{attitude_moment, AttitudeGains, Feedforward};
 use crate::attitude_command::{attitude_from_thrust, Jet};
 use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
+use crate::mat_vec::mat_vec;
 use crate::reference::{FixedHeading, HeadingReference};
 use crate::saturation::{advance_integral, sat};
 use crate::{AssemblyDiagnostics, VehicleDiagnostics};
@@ -301,7 +302,7 @@ impl ControlLaw for PayloadAssemblyController {
         let m = 3 * n;
         let (e_dot, sat_e, mask) = match &self.integral {
             Some(i) => (
-                &i.l * &z,
+                mat_vec(&i.l, &z),
                 own.e_u.map(|v| sat(v, i.sigma)) * i.k_z,
                 own.e_u.map(|v| if v.abs() < i.sigma { i.k_z } else { 0.0 }),
             ),
@@ -309,7 +310,7 @@ impl ControlLaw for PayloadAssemblyController {
         };
 
         // Aᵢ and fᵢ.
-        let pd = &self.gains.kx * &x + &self.gains.kxdot * &xd;
+        let pd = mat_vec(&self.gains.kx, &x) + mat_vec(&self.gains.kxdot, &xd);
         let b3: Vec<Vec3> = measured
             .carriers
             .iter()
@@ -326,8 +327,9 @@ impl ControlLaw for PayloadAssemblyController {
         let f: Vec<f64> = (0..n).map(|i| -a0[i].dot(&b3[i])).collect();
 
         // 𝐱̈ predicted with the residual estimate ê = 𝐌⁻¹d̂ (module docs).
-        let minv_g_x = &self.minv_g * &x;
-        let minv_b = |forces: &[Vec3]| &self.minv_b * AssemblyLinearization::stacked_forces(forces);
+        let minv_g_x = mat_vec(&self.minv_g, &x);
+        let minv_b =
+            |forces: &[Vec3]| mat_vec(&self.minv_b, &AssemblyLinearization::stacked_forces(forces));
         let du: Vec<Vec3> = (0..n).map(|i| -b3[i] * f[i] - u_star[i]).collect();
         let (minv_d_hat, sample) = match self.prediction {
             AssemblyPrediction::LinearModel => (DVector::zeros(d), None),
@@ -363,12 +365,12 @@ impl ControlLaw for PayloadAssemblyController {
         z_dot.rows_mut(0, d).copy_from(&xd);
         z_dot.rows_mut(d, d).copy_from(&x_dd);
         let e_ddot = match &self.integral {
-            Some(i) => &i.l * &z_dot,
+            Some(i) => mat_vec(&i.l, &z_dot),
             None => DVector::zeros(m),
         };
 
         // Ȧᵢ, then ḟᵢ, δu̇ᵢ, 𝐱⃛ and Äᵢ.
-        let pd1 = &self.gains.kx * &xd + &self.gains.kxdot * &x_dd;
+        let pd1 = mat_vec(&self.gains.kx, &xd) + mat_vec(&self.gains.kxdot, &x_dd);
         let sat1 = e_dot.component_mul(&mask);
         let a1: Vec<Vec3> = (0..n).map(|i| -to3(&pd1, i) - to3(&sat1, i)).collect();
         let f_dot: Vec<f64> = (0..n)
@@ -377,8 +379,8 @@ impl ControlLaw for PayloadAssemblyController {
         let du_dot: Vec<Vec3> = (0..n)
             .map(|i| -b3[i] * f_dot[i] - b3_dot[i] * f[i])
             .collect();
-        let x_ddd = minv_b(&du_dot) - &self.minv_g * &xd;
-        let pd2 = &self.gains.kx * &x_dd + &self.gains.kxdot * &x_ddd;
+        let x_ddd = minv_b(&du_dot) - mat_vec(&self.minv_g, &xd);
+        let pd2 = mat_vec(&self.gains.kx, &x_dd) + mat_vec(&self.gains.kxdot, &x_ddd);
         let sat2 = e_ddot.component_mul(&mask);
 
         let gains = AttitudeGains {

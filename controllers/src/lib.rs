@@ -39,6 +39,7 @@ mod gains;
 pub mod geometric;
 pub mod law;
 pub mod linearization;
+mod mat_vec;
 pub mod mixer;
 mod open_loop;
 pub mod position;
