@@ -139,6 +139,9 @@ pub struct StepRecord<D> {
 pub struct Integrated<L: ControlLaw> {
     law: L,
     own: L::Own,
+    /// The own state the last step started from (kept, instead of dropped, so that a
+    /// caller reporting on that step need not copy it before the step).
+    previous: Option<L::Own>,
     mixers: Vec<Option<RotorMixer>>,
     last: Option<StepRecord<L::Diagnostics>>,
 }
@@ -150,6 +153,7 @@ impl<L: ControlLaw> Integrated<L> {
         Self {
             law,
             own,
+            previous: None,
             mixers: Vec::new(),
             last: None,
         }
@@ -186,9 +190,15 @@ impl<L: ControlLaw> Integrated<L> {
         self.last.as_ref()
     }
 
+    /// The own state the last step started from, if there was one.
+    pub fn own_state_before_last_step(&self) -> Option<&L::Own> {
+        self.previous.as_ref()
+    }
+
     /// Back to the initial own state.
     pub fn reset(&mut self) {
         self.own = self.law.initial_state();
+        self.previous = None;
         self.last = None;
     }
 
@@ -211,7 +221,8 @@ impl<L: ControlLaw> Integrated<L> {
                 ),
             ));
         }
-        self.own = self.law.advance(&self.own, &out.rate, dt);
+        let next = self.law.advance(&self.own, &out.rate, dt);
+        self.previous = Some(std::mem::replace(&mut self.own, next));
         let record = self.record_of(out.inputs, out.diagnostics);
         let record = self.last.insert(record);
         Ok(&record.applied)
@@ -266,18 +277,14 @@ impl<L: ControlLaw> Controller for Integrated<L> {
         dt: f64,
         inputs: &mut [Input],
     ) -> Result<(), ControlError> {
-        let name = self.law.name().to_string();
-        let m = measured_as::<L::Measured>(&name, measured)?;
+        let m = measured_as::<L::Measured>(self.law.name(), measured)?;
         let applied = self.step_measured(m, dt)?;
         if applied.len() != inputs.len() {
+            let given = applied.len();
             return Err(ControlError::Failed {
-                name,
+                name: self.law.name().to_string(),
                 t: measured.t(),
-                problem: format!(
-                    "the law gave {} inputs for {} vehicles",
-                    applied.len(),
-                    inputs.len()
-                ),
+                problem: format!("the law gave {given} inputs for {} vehicles", inputs.len()),
             });
         }
         inputs.copy_from_slice(applied);

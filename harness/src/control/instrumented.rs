@@ -71,16 +71,21 @@ impl<L: DiagnosticRow> Controller for Instrumented<L> {
         inputs: &mut [Input],
     ) -> Result<(), ControlError> {
         let state: &L::Measured = measured_as(self.inner.name(), measured)?;
-        let own = self.inner.own_state().clone();
         self.inner.step(measured, dt, inputs)?;
-        let step = self.inner.last_step().ok_or_else(|| ControlError::Failed {
-            name: self.inner.name().to_string(),
-            t: measured.t(),
-            problem: "the controller kept no record of its step".into(),
-        })?;
+        // The row is of the own state the step started from, which the wrapper keeps.
+        let (Some(own), Some(step)) = (
+            self.inner.own_state_before_last_step(),
+            self.inner.last_step(),
+        ) else {
+            return Err(ControlError::Failed {
+                name: self.inner.name().to_string(),
+                t: measured.t(),
+                problem: "the controller kept no record of its step".into(),
+            });
+        };
         self.inner
             .law()
-            .diagnostic_row(state, &own, step, &self.allocation, &mut self.row);
+            .diagnostic_row(state, own, step, &self.allocation, &mut self.row);
         Ok(())
     }
 
