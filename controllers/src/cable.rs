@@ -42,6 +42,7 @@ use crate::gain_design::{is_hurwitz, lyapunov, spectral_abscissa, DesignError};
 use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
 use crate::linearization::CableLinearization;
+use crate::mat_vec::mat_vec;
 use crate::reference::{FixedHeading, HeadingReference};
 use crate::saturation::{advance_integral, sat};
 use crate::Diagnostics;
@@ -443,7 +444,7 @@ impl ControlLaw for FlexibleCableController {
 
         // Integral term and its derivatives along the linear prediction.
         let (int_term, e_dot, pb_t) = match &self.integral {
-            Some(i) => (Some(i), &i.pb_t * &z, Some(&i.pb_t)),
+            Some(i) => (Some(i), mat_vec(&i.pb_t, &z), Some(&i.pb_t)),
             None => (None, DVector::zeros(d), None),
         };
         let (sat_e, sat_mask) = match int_term {
@@ -455,13 +456,15 @@ impl ControlLaw for FlexibleCableController {
             None => (DVector::zeros(d), DVector::zeros(d)),
         };
         let kz_sat = |v: &DVector<f64>| match int_term {
-            Some(i) => to3(&i.k_z * v),
+            Some(i) => to3(mat_vec(&i.k_z, v)),
             None => Vec3::zeros(),
         };
         let delta_hat = kz_sat(&sat_e);
 
-        let a0 =
-            -to3(&self.gains.kx * &xb) - to3(&self.gains.kxdot * &xb_dot) - delta_hat - e3 * weight;
+        let a0 = -to3(mat_vec(&self.gains.kx, &xb))
+            - to3(mat_vec(&self.gains.kxdot, &xb_dot))
+            - delta_hat
+            - e3 * weight;
         let b3: Vec3 = body.r.column(2).into();
         let b3_dot: Vec3 = body.r * body.omega.cross(&e3);
         let f = -a0.dot(&b3);
@@ -491,10 +494,11 @@ impl ControlLaw for FlexibleCableController {
             }
         };
         let du = -b3 * f + e3 * weight + delta_pred;
-        let xb_ddot = &self.lin.m_inv * (force(du) - &self.lin.g * &xb);
+        let xb_ddot = mat_vec(&self.lin.m_inv, &(force(du) - mat_vec(&self.lin.g, &xb)));
         let sat_dot = e_dot.component_mul(&sat_mask);
-        let a1 =
-            -to3(&self.gains.kx * &xb_dot) - to3(&self.gains.kxdot * &xb_ddot) - kz_sat(&sat_dot);
+        let a1 = -to3(mat_vec(&self.gains.kx, &xb_dot))
+            - to3(mat_vec(&self.gains.kxdot, &xb_ddot))
+            - kz_sat(&sat_dot);
         let f_dot = -a1.dot(&b3) - a0.dot(&b3_dot);
         // δu̇ of the prediction: the estimate Δ̂ is held constant; the linear-model form
         // carries the derivative of its estimate K_z sat_σ(e_𝐱).
@@ -502,18 +506,21 @@ impl ControlLaw for FlexibleCableController {
             AccelerationPrediction::MomentumEstimate { .. } => -b3 * f_dot - b3_dot * f,
             AccelerationPrediction::LinearModel => -b3 * f_dot - b3_dot * f + kz_sat(&sat_dot),
         };
-        let xb_dddot = &self.lin.m_inv * (force(du_dot) - &self.lin.g * &xb_dot);
+        let xb_dddot = mat_vec(
+            &self.lin.m_inv,
+            &(force(du_dot) - mat_vec(&self.lin.g, &xb_dot)),
+        );
         let sat_ddot = match pb_t {
             Some(pb) => {
                 let mut zd = DVector::<f64>::zeros(2 * d);
                 zd.rows_mut(0, d).copy_from(&xb_dot);
                 zd.rows_mut(d, d).copy_from(&xb_ddot);
-                (pb * zd).component_mul(&sat_mask)
+                mat_vec(pb, &zd).component_mul(&sat_mask)
             }
             None => DVector::zeros(d),
         };
-        let a2 = -to3(&self.gains.kx * &xb_ddot)
-            - to3(&self.gains.kxdot * &xb_dddot)
+        let a2 = -to3(mat_vec(&self.gains.kx, &xb_ddot))
+            - to3(mat_vec(&self.gains.kxdot, &xb_dddot))
             - kz_sat(&sat_ddot);
         let a = Jet::new(a0, a1, a2);
 
