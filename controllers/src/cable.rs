@@ -31,6 +31,7 @@
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 use slung_geometry::{ErrorWeight, Mat3, Vec3};
 use slung_models::{VehicleModel, GRAVITY};
 use slung_plant::{Input, State};
@@ -133,10 +134,18 @@ impl PositionIntegral {
             )?;
             Ok(-spectral_abscissa(&i.augmented_loop(lin, gains)))
         };
+        // The grid's 31 designs are independent: over the cores (rayon keeps their
+        // order), then the first best and the first error exactly as one after another.
+        let grid: Vec<(f64, Result<f64, DesignError>)> = (0..=30)
+            .into_par_iter()
+            .map(|k| {
+                let lq = k as f64 / 5.0;
+                (lq, rate(lq))
+            })
+            .collect();
         let mut best = (0.0, f64::NEG_INFINITY);
-        for k in 0..=30 {
-            let lq = k as f64 / 5.0;
-            let r = rate(lq)?;
+        for (lq, r) in grid {
+            let r = r?;
             if r > best.1 {
                 best = (lq, r);
             }
