@@ -11,7 +11,7 @@
 //! of a cable with n = 20 links (N = 86) takes milliseconds, where the Kronecker form of
 //! the whole equation (N² = 7396 unknowns) would not be practical.
 
-use nalgebra::{DMatrix, Schur};
+use nalgebra::DMatrix;
 
 use super::{check_finite, DesignError};
 
@@ -34,13 +34,13 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, Desi
     if n == 0 {
         return Ok(DMatrix::zeros(0, 0));
     }
-    // Bounded, as every eigenvalue computation here (`super::eigenvalues`): nalgebra's
-    // unbounded Schur iteration can run forever.
-    let sweeps = super::SCHUR_SWEEPS_PER_DIMENSION * n;
-    let (u, t) = Schur::try_new(a.clone(), f64::EPSILON, sweeps)
+    // Bounded, as every Schur form here (`super::bounded_schur`): nalgebra's unbounded
+    // iteration can run forever.
+    let (u, t) = super::bounded_schur(a.clone())
         .ok_or_else(|| {
             DesignError::NoConvergence(format!(
-                "the Schur form of the {n}×{n} A: not within {sweeps} QR sweeps"
+                "the Schur form of the {n}×{n} A: not within {} QR sweeps",
+                super::SCHUR_SWEEPS_PER_DIMENSION * n
             ))
         })?
         .unpack();

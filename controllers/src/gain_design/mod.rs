@@ -77,8 +77,10 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, DesignError> {
         ));
     }
     bounded_eigenvalues(a.clone())
-        .or_else(|| bounded_eigenvalues(balanced(a)))
-        .or_else(|| bounded_eigenvalues(reflected(&balanced(a))))
+        .or_else(|| {
+            let b = balanced(a);
+            bounded_eigenvalues(b.clone()).or_else(|| bounded_eigenvalues(reflected(&b)))
+        })
         .ok_or_else(|| {
             DesignError::NoConvergence(format!(
                 "the eigenvalues of a {}×{} matrix: no Schur form within {} QR sweeps",
@@ -107,11 +109,17 @@ fn reflected(a: &DMatrix<f64>) -> DMatrix<f64> {
     &h * a * &h
 }
 
-/// The eigenvalues from a Schur form found within the sweep bound, or None.
-fn bounded_eigenvalues(a: DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+/// The real Schur form of `a` if nalgebra's QR iteration finds it within
+/// [`SCHUR_SWEEPS_PER_DIMENSION`] sweeps per dimension (the one bound every Schur form
+/// here has), or None.
+pub(crate) fn bounded_schur(a: DMatrix<f64>) -> Option<nalgebra::Schur<f64, nalgebra::Dyn>> {
     let sweeps = SCHUR_SWEEPS_PER_DIMENSION * a.nrows().max(1);
     nalgebra::Schur::try_new(a, f64::EPSILON, sweeps)
-        .map(|s| s.complex_eigenvalues().iter().copied().collect())
+}
+
+/// The eigenvalues from a Schur form found within the sweep bound, or None.
+fn bounded_eigenvalues(a: DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    bounded_schur(a).map(|s| s.complex_eigenvalues().iter().copied().collect())
 }
 
 /// True when every eigenvalue of `a` has a negative real part.
