@@ -26,6 +26,9 @@ pub struct VectorField {
     j: Matrix3<f64>,
     j_inv: Matrix3<f64>,
     disturbance: Disturbance,
+    /// Δ_x and Δ_R when they do not depend on the state (`Disturbance::fixed_parts`), read
+    /// once instead of through the regressor at every evaluation.
+    fixed_disturbance: Option<(Vec3, Vec3)>,
     solver: Solver,
     linear: LinearSolve,
 }
@@ -63,6 +66,7 @@ impl VectorField {
             model,
             j,
             j_inv,
+            fixed_disturbance: disturbance.fixed_parts(),
             disturbance,
             solver,
         }
@@ -91,7 +95,11 @@ impl VectorField {
 
     /// −f R e₃ + W_x θ_x (EL2; −fRe₃ + Δ_x in Prop. 3.1).
     fn external_force(&self, state: &State, input: &Input) -> Vec3 {
-        -state.body.r.column(2) * input.f + self.disturbance.force(state)
+        let delta_x = match &self.fixed_disturbance {
+            Some((delta_x, _)) => *delta_x,
+            None => self.disturbance.force(state),
+        };
+        -state.body.r.column(2) * input.f + delta_x
     }
 
     /// ẍ for the external force `external` (see [`Self::external_force`]), with the
@@ -123,7 +131,11 @@ impl VectorField {
         let force = self.external_force(state, input);
         let x_ddot = self.translational(state, force, &mut out.link_omega_dot);
         // EL4: J Ω̇ + Ω × JΩ = M + W_R θ_R.
-        let moment = input.moment + self.disturbance.moment(state);
+        let delta_r = match &self.fixed_disturbance {
+            Some((_, delta_r)) => *delta_r,
+            None => self.disturbance.moment(state),
+        };
+        let moment = input.moment + delta_r;
         let omega_dot = self.j_inv * (moment - b.omega.cross(&(self.j * b.omega)));
         out.x_dot = b.v;
         out.v_dot = x_ddot;

@@ -75,6 +75,23 @@ impl Disturbance {
         }
     }
 
+    /// Δ_x = θ_x and Δ_R = θ_R when both regressors are the identity (the disturbance
+    /// does not depend on the state), None otherwise: what [`Self::force`] and
+    /// [`Self::moment`] return at every state, for a caller that evaluates them often.
+    pub fn fixed_parts(&self) -> Option<(Vec3, Vec3)> {
+        match (&self.regressor_x, &self.regressor_r) {
+            (Regressor::Identity, Regressor::Identity)
+                if self.theta_x.len() == 3 && self.theta_r.len() == 3 =>
+            {
+                Some((
+                    Vec3::new(self.theta_x[0], self.theta_x[1], self.theta_x[2]),
+                    Vec3::new(self.theta_r[0], self.theta_r[1], self.theta_r[2]),
+                ))
+            }
+            _ => None,
+        }
+    }
+
     /// True when this is the identity regressor with θ = 0 for both terms.
     pub fn is_zero(&self) -> bool {
         matches!(self.regressor_x, Regressor::Identity)
@@ -102,5 +119,36 @@ fn apply(w: &Regressor, theta: &DVector<f64>, state: &State) -> Vec3 {
             let r = wm * theta;
             Vec3::new(r[0], r[1], r[2])
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+    use slung_models::VehicleModel;
+
+    #[test]
+    fn fixed_parts_are_what_force_and_moment_return_and_only_without_a_regressor() {
+        let model = VehicleModel::quadrotor("q", 1.0, Matrix3::identity() * 1e-2);
+        let state = State::hanging(&model, Vec3::new(0.1, 0.2, 0.3));
+        let d = Disturbance::fixed(Vec3::new(0.25, -0.125, 0.2), Vec3::new(0.03, -0.06, 0.09));
+        assert_eq!(d.fixed_parts(), Some((d.force(&state), d.moment(&state))));
+        assert_eq!(
+            Disturbance::none().fixed_parts(),
+            Some((Vec3::zeros(), Vec3::zeros()))
+        );
+        let mut adaptive = d.clone();
+        adaptive.regressor_r = Regressor::Custom(Arc::new(|s: &State| {
+            DMatrix::from_diagonal_element(3, 3, s.body.x.norm())
+        }));
+        assert_eq!(adaptive.fixed_parts(), None);
+        let mut short = d;
+        short.theta_x = DVector::zeros(2);
+        assert_eq!(
+            short.fixed_parts(),
+            None,
+            "a θ that check_disturbance refuses"
+        );
     }
 }
