@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 use slung_controllers::gain_design::{
-    care, care_residual, eigenvalues, is_hurwitz, lqr, lyapunov, lyapunov_residual,
+    care, care_residual, eigenvalues, is_hurwitz, lqr, lu_inverse, lyapunov, lyapunov_residual,
     min_symmetric_eigenvalue, pbh_matrix, pbh_test, pbh_test_second_order, spectral_abscissa,
     Controllability, RiccatiOptions,
 };
@@ -216,6 +216,50 @@ proptest! {
             prop_assert_eq!((x.re.to_bits(), x.im.to_bits()), (y.re.to_bits(), y.im.to_bits()));
         }
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// `lu_inverse` is nalgebra's `LU::try_inverse`, to the bit, on every size up to 40
+    /// (odd and even, so both splits of the columns), entries over six orders of magnitude.
+    #[test]
+    fn lu_inverse_is_nalgebras(
+        a in (1usize..=40).prop_flat_map(|n| matrix(n, n, 3.0)),
+        scale in -3.0..3.0f64,
+    ) {
+        let a = a * 10f64.powf(scale);
+        let n = a.nrows();
+        let lu = a.lu();
+        let theirs = lu.try_inverse();
+        let ours = lu_inverse(&lu, n);
+        prop_assert_eq!(ours.is_some(), theirs.is_some());
+        if let (Some(x), Some(y)) = (ours, theirs) {
+            let bits = |m: &DMatrix<f64>| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&x), bits(&y));
+        }
+    }
+}
+
+/// A singular matrix has no inverse from either, and one of the Hamiltonian's size is
+/// inverted to the bit as nalgebra does.
+#[test]
+fn lu_inverse_refuses_a_singular_matrix_and_matches_at_the_box_size() {
+    let mut s = DMatrix::<f64>::from_fn(6, 6, |i, j| ((i * 7 + j * 3) as f64).sin());
+    let row = s.row(2).clone_owned();
+    s.row_mut(4).copy_from(&row);
+    let lu = s.clone().lu();
+    assert!(lu.try_inverse().is_none());
+    assert!(lu_inverse(&lu, 6).is_none());
+    let a = DMatrix::<f64>::from_fn(184, 184, |i, j| {
+        ((i * 184 + j) as f64 * 0.618).sin() + if i == j { 3.0 } else { 0.0 }
+    });
+    let lu = a.lu();
+    let (x, y) = (lu_inverse(&lu, 184).unwrap(), lu.try_inverse().unwrap());
+    assert!(x
+        .iter()
+        .zip(y.iter())
+        .all(|(p, q)| p.to_bits() == q.to_bits()));
 }
 
 /// A second-order model (A = [0, I; −K, 0], 8 states, column by column) on which

@@ -136,6 +136,30 @@ pub fn min_symmetric_eigenvalue(a: &DMatrix<f64>) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The inverse of the matrix whose LU factors are `lu` (n × n), as nalgebra's
+/// `lu.try_inverse()` computes it — the identity's columns permuted and solved by the two
+/// triangular solves, each column on its own — but with the first and the second half of
+/// the columns solved at once on two threads (rayon's pool). Every column sees exactly
+/// the operations it sees in `try_inverse`, so the result is the same to the bit. None
+/// when a diagonal entry of U is zero (the matrix is singular), as `try_inverse`.
+///
+/// Why: the LQR's matrix sign iteration inverts the 2N × 2N Hamiltonian about a dozen
+/// times (N = 92 on the Ch. 4 box: 184 × 184), and the triangular solves were half of a
+/// closed-loop box run's design (docs/performance.md, "Before the first step").
+pub fn lu_inverse(
+    lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    n: usize,
+) -> Option<DMatrix<f64>> {
+    let mut inv = DMatrix::<f64>::identity(n, n);
+    let half = n / 2;
+    if half == 0 {
+        return lu.solve_mut(&mut inv).then_some(inv);
+    }
+    let (mut first, mut second) = inv.columns_range_pair_mut(0..half, half..);
+    let (a, b) = rayon::join(|| lu.solve_mut(&mut first), || lu.solve_mut(&mut second));
+    (a && b).then_some(inv)
+}
+
 pub(crate) fn check_finite(m: &DMatrix<f64>, what: &'static str) -> Result<(), DesignError> {
     if m.iter().all(|v| v.is_finite()) {
         Ok(())

@@ -26,7 +26,7 @@
 
 use nalgebra::DMatrix;
 
-use super::{check_finite, is_hurwitz, lyapunov, Controllability, DesignError};
+use super::{check_finite, is_hurwitz, lu_inverse, lyapunov, Controllability, DesignError};
 
 /// Iteration limits of [`care`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -143,7 +143,7 @@ pub fn care(
     for _ in 0..options.max_sign_iterations {
         let lu = z.clone().lu();
         let log_det: f64 = lu.u().diagonal().iter().map(|v| v.abs().ln()).sum();
-        let inv = lu.try_inverse().ok_or_else(|| {
+        let inv = lu_inverse(&lu, 2 * n).ok_or_else(|| {
             DesignError::NotStabilizable(
                 "the Hamiltonian matrix is singular: an eigenvalue on the imaginary axis \
                  (the pair is not stabilisable or not detectable)"
