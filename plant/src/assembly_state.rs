@@ -8,7 +8,7 @@ use slung_models::PayloadAssembly;
 use crate::{LinkState, PlantError, RigidBodyState};
 
 /// The attitude of vehicle i and the state of its cable.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct CarrierState {
     /// Rᵢ ∈ SO(3): vehicle body → inertial.
     pub r: Mat3,
@@ -20,7 +20,7 @@ pub struct CarrierState {
 }
 
 /// The full state of an assembly at time t, thesis frame (e₃ down).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct AssemblyState {
     /// t, s.
     pub t: f64,
@@ -28,6 +28,42 @@ pub struct AssemblyState {
     pub payload: RigidBodyState,
     /// One per vehicle, in model order.
     pub carriers: Vec<CarrierState>,
+}
+
+// By hand for `clone_from`: the derived ones clone into new `Vec`s and drop the old, an
+// allocation per vehicle a call, where a plant copies its state out at every step
+// (`Plant::read_state`); these copy into the vectors already there (`Vec::clone_from`
+// calls each element's `clone_from`).
+impl Clone for CarrierState {
+    fn clone(&self) -> Self {
+        Self {
+            r: self.r,
+            omega: self.omega,
+            links: self.links.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.r = source.r;
+        self.omega = source.omega;
+        self.links.clone_from(&source.links);
+    }
+}
+
+impl Clone for AssemblyState {
+    fn clone(&self) -> Self {
+        Self {
+            t: self.t,
+            payload: self.payload,
+            carriers: self.carriers.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.t = source.t;
+        self.payload = source.payload;
+        self.carriers.clone_from(&source.carriers);
+    }
 }
 
 /// Position and velocity of one point of the assembly, m and m/s, inertial frame.
@@ -194,5 +230,77 @@ impl AssemblyState {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+    use slung_models::{CableLink, Carrier, Payload, Quadrotor};
+
+    fn carrier(links: usize, x: f64) -> Carrier {
+        Carrier {
+            quadrotor: Quadrotor {
+                name: format!("q{x}"),
+                mass: 0.7,
+                inertia: Matrix3::identity() * 1e-2,
+                rotors: None,
+                cable_attachment: Vec3::zeros(),
+            },
+            cable: (0..links)
+                .map(|k| CableLink {
+                    name: format!("l{k}"),
+                    mass: 0.01,
+                    length: 0.15,
+                    inertia: 0.0,
+                    axial_inertia: 0.0,
+                    center_of_mass: 0.15,
+                })
+                .collect(),
+            attachment: Vec3::new(x, 0.0, -0.1),
+        }
+    }
+
+    fn model(cables: &[usize]) -> PayloadAssembly {
+        PayloadAssembly {
+            name: "m".into(),
+            payload: Payload {
+                name: "p".into(),
+                mass: 0.5,
+                inertia: Matrix3::identity() * 1e-2,
+            },
+            carriers: cables
+                .iter()
+                .enumerate()
+                .map(|(i, &n)| carrier(n, i as f64 * 0.1))
+                .collect(),
+        }
+    }
+
+    /// `clone_from` makes an equal state, into the vectors already there when the shapes
+    /// agree, and into a state of another shape too.
+    #[test]
+    fn clone_from_copies_into_the_vectors_already_there() {
+        let m = model(&[3, 2, 4]);
+        let mut source = AssemblyState::hanging(&m, Vec3::new(1.0, 2.0, 3.0));
+        source.t = 0.25;
+        source.payload.omega = Vec3::new(0.1, -0.2, 0.3);
+        source.carriers[1].omega = Vec3::new(1.0, 0.0, -1.0);
+        source.carriers[2].links[3].omega = Vec3::new(0.5, 0.5, 0.0);
+        let mut same = AssemblyState::hanging(&m, Vec3::zeros());
+        let buffers: Vec<_> = same.carriers.iter().map(|c| c.links.as_ptr()).collect();
+        let outer = same.carriers.as_ptr();
+        same.clone_from(&source);
+        assert_eq!(same, source);
+        assert_eq!(same.carriers.as_ptr(), outer);
+        for (c, b) in same.carriers.iter().zip(&buffers) {
+            assert_eq!(c.links.as_ptr(), *b, "a cable's links were reallocated");
+        }
+        for shape in [&[3, 2][..], &[1, 1, 1, 1], &[]] {
+            let mut other = AssemblyState::hanging(&model(shape), Vec3::zeros());
+            other.clone_from(&source);
+            assert_eq!(other, source);
+        }
     }
 }

@@ -45,7 +45,7 @@ impl LinkState {
 }
 
 /// The full state of a vehicle with its cable, at time t.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct State {
     /// t, s.
     pub t: f64,
@@ -53,6 +53,25 @@ pub struct State {
     pub body: RigidBodyState,
     /// The links, vehicle to payload.
     pub links: Vec<LinkState>,
+}
+
+/// By hand for `clone_from`: the derived one clones into a new `Vec` and drops the old,
+/// an allocation a call, where a plant copies its state out at every step
+/// (`Plant::read_state`); this one copies into the links already there.
+impl Clone for State {
+    fn clone(&self) -> Self {
+        Self {
+            t: self.t,
+            body: self.body,
+            links: self.links.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.t = source.t;
+        self.body = source.body;
+        self.links.clone_from(&source.links);
+    }
 }
 
 impl State {
@@ -190,6 +209,41 @@ impl State {
 mod tests {
     use super::*;
     use slung_geometry::{exp_s2, exp_so3};
+
+    /// `clone_from` makes an equal state, into the links already there when the cable
+    /// has as many, and into a state of another shape too.
+    #[test]
+    fn clone_from_copies_into_the_links_already_there() {
+        let (_, source) = offset_case();
+        let mut same = State {
+            t: 3.0,
+            body: RigidBodyState {
+                x: Vec3::zeros(),
+                v: Vec3::zeros(),
+                r: slung_geometry::Mat3::identity(),
+                omega: Vec3::zeros(),
+            },
+            links: vec![
+                LinkState {
+                    q: Vec3::z(),
+                    omega: Vec3::zeros()
+                };
+                2
+            ],
+        };
+        let buffer = same.links.as_ptr();
+        same.clone_from(&source);
+        assert_eq!(same, source);
+        assert_eq!(same.links.as_ptr(), buffer, "the links were reallocated");
+        let mut other = same.clone();
+        other.links.truncate(1);
+        other.clone_from(&source);
+        assert_eq!(other, source);
+        let mut longer = source.clone();
+        longer.links.extend_from_slice(&source.links);
+        longer.clone_from(&source);
+        assert_eq!(longer, source);
+    }
 
     /// A swinging Ch. 3 state whose cable hangs from a point off the centre of mass.
     fn offset_case() -> (VehicleModel, State) {

@@ -137,7 +137,7 @@ impl Plant for AssemblyAnalyticPlant {
 
     fn read_state(&self, out: &mut SystemState) {
         match out {
-            SystemState::Assembly(s) => copy_state(s, &self.core.state),
+            SystemState::Assembly(s) => s.clone_from(&self.core.state),
             other => *other = SystemState::Assembly(self.core.state.clone()),
         }
     }
@@ -147,7 +147,7 @@ impl Plant for AssemblyAnalyticPlant {
     /// evaluation of the assembly can fail mid-step: a singular payload system).
     fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
         self.core.check_step(inputs, dt)?;
-        copy_state(&mut self.backup, &self.core.state);
+        self.backup.clone_from(&self.core.state);
         let work = self.core.work;
         let result = self.core.advance(inputs, dt);
         if result.is_err() {
@@ -155,27 +155,5 @@ impl Plant for AssemblyAnalyticPlant {
             self.core.work = work;
         }
         result
-    }
-}
-
-/// `dst` = `src` for states of one model, reusing `dst`'s allocations (the derived
-/// `clone_from` reallocates every cable's link vector each control step).
-fn copy_state(dst: &mut AssemblyState, src: &AssemblyState) {
-    if dst.carriers.len() != src.carriers.len()
-        || dst
-            .carriers
-            .iter()
-            .zip(&src.carriers)
-            .any(|(d, s)| d.links.len() != s.links.len())
-    {
-        dst.clone_from(src);
-        return;
-    }
-    dst.t = src.t;
-    dst.payload = src.payload;
-    for (d, s) in dst.carriers.iter_mut().zip(&src.carriers) {
-        d.r = s.r;
-        d.omega = s.omega;
-        d.links.copy_from_slice(&s.links);
     }
 }
