@@ -9,8 +9,9 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::assembly_linearization::AssemblyLinearization;
 use crate::gain_design::{
-    eigenvalues, is_hurwitz, lqr_with_pbh, pbh_matrix, pbh_test, pbh_test_second_order,
-    spectral_abscissa, Controllability, DesignError, Lqr, STABILISABILITY_TOLERANCE,
+    care, eigenvalues, is_hurwitz, lqr_with_pbh_and_riccati, pbh_matrix, pbh_test,
+    pbh_test_second_order, spectral_abscissa, Controllability, DesignError, Lqr, RiccatiOptions,
+    STABILISABILITY_TOLERANCE,
 };
 
 /// The largest acceptable excursion of each quantity, for Bryson's rule
@@ -119,9 +120,17 @@ impl AssemblyGains {
         // Jordan block at 0 are only determined to ~√ε. The second-order test certifies
         // most modes by a half-size SVD (the full test was two thirds of the box's
         // design); its margins are exact wherever the checks below and in
-        // `lqr_with_pbh` (at most STABILISABILITY_TOLERANCE) read them.
+        // `lqr_with_pbh_and_riccati` (at most STABILISABILITY_TOLERANCE) read them.
         let (a, bu) = lin.state_space();
-        let pbh = pbh_test_second_order(&a, &bu, 1e-10, STABILISABILITY_TOLERANCE)?;
+        let (q, r) = scales.matrices(lin);
+        // The PBH test and the Riccati equation are independent: both at once, on two
+        // threads (the Riccati solve is most of the design and mostly serial); every
+        // verdict of the test still comes first, and the solution is used only after.
+        let (pbh, riccati) = rayon::join(
+            || pbh_test_second_order(&a, &bu, 1e-10, STABILISABILITY_TOLERANCE),
+            || care(&a, &bu, &q, &r, RiccatiOptions::default()),
+        );
+        let pbh = pbh?;
         let marginal: Vec<String> = modes_of(lin, &a, &bu, &pbh)
             .iter()
             .filter(|m| m.lambda.re > -1e-6)
@@ -138,9 +147,8 @@ impl AssemblyGains {
                 marginal.join("; ")
             )));
         }
-        let (q, r) = scales.matrices(lin);
         // The PBH test above serves the LQR's own stabilisability check too.
-        let design = lqr_with_pbh(&a, &bu, &q, &r, &pbh)?;
+        let design = lqr_with_pbh_and_riccati(&a, &bu, &q, &r, &pbh, || riccati)?;
         let d = lin.dim();
         let m = bu.ncols();
         let gains = Self {

@@ -197,7 +197,12 @@ pub fn care(
     for _ in 0..options.max_newton_steps {
         let k = &r_inv * b.transpose() * &p;
         let ac = a - b * &k;
-        if !is_hurwitz(&ac) {
+        let rhs_q = q + k.transpose() * r * &k;
+        // The Hurwitz check (a Schur form of the balanced A − BK) and the Lyapunov solve
+        // (a Schur form of A − BK itself) are independent: both at once, on two threads;
+        // the check still decides first.
+        let (hurwitz, p_new) = rayon::join(|| is_hurwitz(&ac), || lyapunov(&ac, &rhs_q));
+        if !hurwitz {
             return Err(DesignError::NotStabilizable(format!(
                 "the sign-function solution does not stabilise A − BK{}; (A, B) is not \
                  stabilisable or (A, Q) not detectable",
@@ -208,8 +213,7 @@ pub fn care(
                 }
             )));
         }
-        let rhs_q = q + k.transpose() * r * &k;
-        let p_new = lyapunov(&ac, &rhs_q)?;
+        let p_new = p_new?;
         let change = (&p_new - &p).norm() / p_new.norm().max(f64::MIN_POSITIVE);
         p = p_new;
         if change < 1e-14 {
@@ -267,6 +271,24 @@ pub fn lqr_with_pbh(
     r: &DMatrix<f64>,
     pbh: &Controllability,
 ) -> Result<Lqr, DesignError> {
+    lqr_with_pbh_and_riccati(a, b, q, r, pbh, || {
+        care(a, b, q, r, RiccatiOptions::default())
+    })
+}
+
+/// [`lqr_with_pbh`] with the Riccati solution P taken from `riccati` (which must be
+/// [`care`] of the same A, B, Q, R with the default options), called only once the PBH
+/// test's margins have passed: for a caller that solves the Riccati equation beside its
+/// PBH test, on another thread. Every check and every error is `lqr_with_pbh`'s, in its
+/// order.
+pub fn lqr_with_pbh_and_riccati(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    pbh: &Controllability,
+    riccati: impl FnOnce() -> Result<DMatrix<f64>, DesignError>,
+) -> Result<Lqr, DesignError> {
     check_sizes(a, b, q, r)?;
     if pbh.eigenvalues.len() != a.nrows() {
         return Err(DesignError::Dimension(format!(
@@ -291,7 +313,7 @@ pub fn lqr_with_pbh(
             bad.join(", ")
         )));
     }
-    let p = care(a, b, q, r, RiccatiOptions::default())?;
+    let p = riccati()?;
     let r_inv = r
         .clone()
         .cholesky()
