@@ -365,6 +365,34 @@ mod tests {
         ));
     }
 
+    /// The Riccati solution handed in is what `lqr_with_pbh` would compute, and it is
+    /// not read when the PBH test refuses the pair: the refusal is the test's.
+    #[test]
+    fn a_riccati_solution_computed_beside_the_pbh_test_is_read_only_after_it() {
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, -4.0, -0.1, 0.0, 0.0, 0.0, 0.0]);
+        let b = DMatrix::from_row_slice(3, 2, &[0.0, 0.0, 1.0, 0.0, 0.0, 1.0]);
+        let (q, r) = (DMatrix::identity(3, 3), DMatrix::identity(2, 2));
+        let pbh = crate::gain_design::pbh_test(&a, &b, STABILISABILITY_TOLERANCE).unwrap();
+        let p = care(&a, &b, &q, &r, RiccatiOptions::default());
+        let beside = lqr_with_pbh_and_riccati(&a, &b, &q, &r, &pbh, || p).unwrap();
+        assert_eq!(beside.k, lqr_with_pbh(&a, &b, &q, &r, &pbh).unwrap().k);
+
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1.0]);
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+        let (q, r) = (DMatrix::identity(2, 2), DMatrix::identity(1, 1));
+        let pbh = crate::gain_design::pbh_test(&a, &b, STABILISABILITY_TOLERANCE).unwrap();
+        let mut read = false;
+        let refused = lqr_with_pbh_and_riccati(&a, &b, &q, &r, &pbh, || {
+            read = true;
+            Err(DesignError::Singular("not to be seen".into()))
+        });
+        assert!(matches!(refused, Err(DesignError::NotStabilizable(_))));
+        assert!(
+            !read,
+            "the Riccati solution was read before the PBH verdict"
+        );
+    }
+
     #[test]
     fn unstabilisable_pair_is_refused() {
         // An unstable mode that B cannot reach.
