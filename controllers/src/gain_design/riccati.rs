@@ -257,8 +257,13 @@ pub fn lqr(
     r: &DMatrix<f64>,
 ) -> Result<Lqr, DesignError> {
     check_sizes(a, b, q, r)?;
-    let pbh = super::controllability::pbh_test(a, b, STABILISABILITY_TOLERANCE)?;
-    lqr_with_pbh(a, b, q, r, &pbh)
+    // The test and the Riccati solve are independent: both at once, on two threads; the
+    // test's verdicts still come first, and the solution is read only after them.
+    let (pbh, riccati) = rayon::join(
+        || super::controllability::pbh_test(a, b, STABILISABILITY_TOLERANCE),
+        || care(a, b, q, r, RiccatiOptions::default()),
+    );
+    lqr_with_pbh_and_riccati(a, b, q, r, &pbh?, || riccati)
 }
 
 /// [`lqr`] for a caller that has already run the PBH test of (A, B) (at any tolerance:
