@@ -8,7 +8,10 @@
 //! controller's ≈ 11.4k multiply-adds a step cost it ≈ 37k of its 61k instructions
 //! (callgrind, the box). Here four columns are added per pass over y, each element kept
 //! in a register across them, and the loop over the rows is left to the compiler to
-//! vectorise; the per-element order of the additions is nalgebra's.
+//! vectorise; the per-element order of the additions is nalgebra's. A matrix of 3, 6, 9
+//! or 12 rows (the gains: three per vehicle) keeps all of y in registers across every
+//! column instead: 1.0 instruction a multiply-add where the passes over y took 3.2–3.5
+//! on the box's 12 × 46 gains (callgrind); the 46-row products take 1.8.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -16,10 +19,18 @@ use nalgebra::{DMatrix, DVector};
 pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
     let (n, m) = a.shape();
     assert_eq!(m, x.len(), "mat_vec: A is {n}×{m}, x has {} rows", x.len());
-    let mut y = DVector::<f64>::zeros(n);
     if m == 0 || n == 0 {
-        return y;
+        return DVector::zeros(n);
     }
+    // The gains have three rows per vehicle: at these sizes all of y stays in registers.
+    match n {
+        3 => return few_rows::<3>(a, x),
+        6 => return few_rows::<6>(a, x),
+        9 => return few_rows::<9>(a, x),
+        12 => return few_rows::<12>(a, x),
+        _ => {}
+    }
+    let mut y = DVector::<f64>::zeros(n);
     let (first, rest) = a.as_slice().split_at(n);
     let (x0, x_rest) = x.as_slice().split_at(1);
     let out = &mut y.as_mut_slice()[..n];
@@ -31,26 +42,47 @@ pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
     let xs = x_rest.chunks_exact(4);
     let (tail, x_tail) = (blocks.remainder(), xs.remainder());
     for (block, xb) in blocks.zip(xs) {
-        let (c0, block) = block.split_at(n);
-        let (c1, block) = block.split_at(n);
-        let (c2, c3) = block.split_at(n);
-        add_four(out, [c0, c1, c2, c3], [xb[0], xb[1], xb[2], xb[3]]);
+        add_columns::<4>(out, block, xb);
     }
-    for (c, xj) in tail.chunks_exact(n).zip(x_tail) {
-        for (yi, ci) in out.iter_mut().zip(c) {
-            *yi += ci * xj;
-        }
+    // The last one to three columns in one pass too.
+    match x_tail.len() {
+        3 => add_columns::<3>(out, tail, x_tail),
+        2 => add_columns::<2>(out, tail, x_tail),
+        1 => add_columns::<1>(out, tail, x_tail),
+        _ => {}
     }
     y
 }
 
-/// y += c₀x₀, then += c₁x₁, += c₂x₂, += c₃x₃, element by element in one pass.
+/// A x for an A of N rows (N known when compiling, so every column's N multiply-adds are
+/// unrolled and y is held in registers across the columns), in nalgebra's order:
+/// y = A₀x₀, then y += Aⱼxⱼ. m ≥ 1 (checked by the caller).
+fn few_rows<const N: usize>(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
+    let (columns, _) = a.as_slice().as_chunks::<N>();
+    let (first, rest) = columns.split_first().expect("m ≥ 1");
+    let (x0, x_rest) = x.as_slice().split_first().expect("m ≥ 1");
+    let mut y: [f64; N] = std::array::from_fn(|i| first[i] * x0);
+    for (c, xj) in rest.iter().zip(x_rest) {
+        for i in 0..N {
+            y[i] += c[i] * xj;
+        }
+    }
+    DVector::from_column_slice(&y)
+}
+
+/// y += c₀x₀, then += c₁x₁, …, += c_{K−1}x_{K−1}, element by element in one pass over y
+/// (`columns`: K columns of y's length, one after the other; `x`: their K multipliers).
 #[inline(always)]
-fn add_four(y: &mut [f64], [c0, c1, c2, c3]: [&[f64]; 4], [x0, x1, x2, x3]: [f64; 4]) {
+fn add_columns<const K: usize>(y: &mut [f64], columns: &[f64], x: &[f64]) {
     let n = y.len();
-    let (c0, c1, c2, c3) = (&c0[..n], &c1[..n], &c2[..n], &c3[..n]);
+    let c: [&[f64]; K] = std::array::from_fn(|k| &columns[k * n..(k + 1) * n]);
+    let x: [f64; K] = std::array::from_fn(|k| x[k]);
     for i in 0..n {
-        y[i] = y[i] + c0[i] * x0 + c1[i] * x1 + c2[i] * x2 + c3[i] * x3;
+        let mut v = y[i];
+        for k in 0..K {
+            v += c[k][i] * x[k];
+        }
+        y[i] = v;
     }
 }
 
@@ -81,7 +113,7 @@ mod tests {
         /// zeros of both signs, and the occasional infinity or NaN.
         #[test]
         fn equals_nalgebras_product_to_the_bit(
-            (n, m, a, x) in (0usize..=13, 0usize..=13).prop_flat_map(|(n, m)| {
+            (n, m, a, x) in (0usize..=13, 0usize..=22).prop_flat_map(|(n, m)| {
                 let entry = prop_oneof![
                     8 => (-1.0f64..1.0, -9i32..9).prop_map(|(v, e)| v * 10f64.powi(e)),
                     1 => Just(0.0),
