@@ -58,11 +58,14 @@ pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
 /// unrolled and y is held in registers across the columns), in nalgebra's order:
 /// y = A₀x₀, then y += Aⱼxⱼ. m ≥ 1 (checked by the caller).
 fn few_rows<const N: usize>(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
-    let (columns, _) = a.as_slice().as_chunks::<N>();
-    let (first, rest) = columns.split_first().expect("m ≥ 1");
+    let mut columns = a
+        .as_slice()
+        .chunks_exact(N)
+        .map(|c| <&[f64; N]>::try_from(c).expect("columns of N rows"));
+    let first = columns.next().expect("m ≥ 1");
     let (x0, x_rest) = x.as_slice().split_first().expect("m ≥ 1");
     let mut y: [f64; N] = std::array::from_fn(|i| first[i] * x0);
-    for (c, xj) in rest.iter().zip(x_rest) {
+    for (c, xj) in columns.zip(x_rest) {
         for i in 0..N {
             y[i] += c[i] * xj;
         }
