@@ -9,8 +9,8 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::assembly_linearization::AssemblyLinearization;
 use crate::gain_design::{
-    care, eigenvalues, is_hurwitz, lqr_with_pbh_and_riccati, pbh_matrix, pbh_test,
-    pbh_test_second_order, spectral_abscissa, Controllability, DesignError, Lqr, RiccatiOptions,
+    care, eigenvalues, is_hurwitz, lqr_with_pbh, pbh_matrix, pbh_test, pbh_test_second_order,
+    spectral_abscissa, Controllability, DesignError, Lqr, RiccatiOptions,
     STABILISABILITY_TOLERANCE,
 };
 
@@ -120,7 +120,7 @@ impl AssemblyGains {
         // Jordan block at 0 are only determined to ~√ε. The second-order test certifies
         // most modes by a half-size SVD (the full test was two thirds of the box's
         // design); its margins are exact wherever the checks below and in
-        // `lqr_with_pbh_and_riccati` (at most STABILISABILITY_TOLERANCE) read them.
+        // `lqr_with_pbh` (at most STABILISABILITY_TOLERANCE) read them.
         let (a, bu) = lin.state_space();
         let (q, r) = scales.matrices(lin);
         // The PBH test and the Riccati equation are independent: both at once, on two
@@ -148,7 +148,7 @@ impl AssemblyGains {
             )));
         }
         // The PBH test above serves the LQR's own stabilisability check too.
-        let design = lqr_with_pbh_and_riccati(&a, &bu, &q, &r, &pbh, || riccati)?;
+        let design = lqr_with_pbh(&a, &bu, &q, &r, &pbh, || riccati)?;
         let d = lin.dim();
         let m = bu.ncols();
         let gains = Self {

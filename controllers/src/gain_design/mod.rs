@@ -15,8 +15,7 @@ pub use controllability::{
 };
 pub use lyapunov::{lyapunov, lyapunov_residual, sylvester_quasi_triangular};
 pub use riccati::{
-    care, care_residual, lqr, lqr_with_pbh, lqr_with_pbh_and_riccati, Lqr, RiccatiOptions,
-    STABILISABILITY_TOLERANCE,
+    care, care_residual, lqr, lqr_with_pbh, Lqr, RiccatiOptions, STABILISABILITY_TOLERANCE,
 };
 
 use nalgebra::{Complex, DMatrix};

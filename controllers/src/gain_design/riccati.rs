@@ -263,30 +263,17 @@ pub fn lqr(
         || super::controllability::pbh_test(a, b, STABILISABILITY_TOLERANCE),
         || care(a, b, q, r, RiccatiOptions::default()),
     );
-    lqr_with_pbh_and_riccati(a, b, q, r, &pbh?, || riccati)
+    lqr_with_pbh(a, b, q, r, &pbh?, || riccati)
 }
 
 /// [`lqr`] for a caller that has already run the PBH test of (A, B) (at any tolerance:
 /// only its margins are read, against [`STABILISABILITY_TOLERANCE`]), so that the test,
-/// the costliest step of a large design (two thirds of the Ch. 4 box's), runs once.
+/// the costliest step of a large design (two thirds of the Ch. 4 box's), runs once. The
+/// Riccati solution P comes from `riccati`, which must give [`care`] of the same A, B, Q,
+/// R with the default options (`|| care(a, b, q, r, RiccatiOptions::default())`, or a
+/// solution computed beside the test on another thread, as [`lqr`] does); it is called
+/// only once the test's margins have passed, so every verdict is the test's.
 pub fn lqr_with_pbh(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    q: &DMatrix<f64>,
-    r: &DMatrix<f64>,
-    pbh: &Controllability,
-) -> Result<Lqr, DesignError> {
-    lqr_with_pbh_and_riccati(a, b, q, r, pbh, || {
-        care(a, b, q, r, RiccatiOptions::default())
-    })
-}
-
-/// [`lqr_with_pbh`] with the Riccati solution P taken from `riccati` (which must be
-/// [`care`] of the same A, B, Q, R with the default options), called only once the PBH
-/// test's margins have passed: for a caller that solves the Riccati equation beside its
-/// PBH test, on another thread. Every check and every error is `lqr_with_pbh`'s, in its
-/// order.
-pub fn lqr_with_pbh_and_riccati(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
@@ -355,7 +342,10 @@ mod tests {
         let own = lqr(&a, &b, &q, &r).unwrap();
         // A test run at another tolerance: only its margins are read.
         let pbh = crate::gain_design::pbh_test(&a, &b, 1e-3).unwrap();
-        let given = lqr_with_pbh(&a, &b, &q, &r, &pbh).unwrap();
+        let given = lqr_with_pbh(&a, &b, &q, &r, &pbh, || {
+            care(&a, &b, &q, &r, RiccatiOptions::default())
+        })
+        .unwrap();
         assert_eq!(own.k, given.k);
         // A test of another pair does not fit.
         let other = crate::gain_design::pbh_test(
@@ -365,13 +355,19 @@ mod tests {
         )
         .unwrap();
         assert!(matches!(
-            lqr_with_pbh(&a, &b, &q, &r, &other),
+            lqr_with_pbh(&a, &b, &q, &r, &other, || care(
+                &a,
+                &b,
+                &q,
+                &r,
+                RiccatiOptions::default()
+            )),
             Err(DesignError::Dimension(_))
         ));
     }
 
-    /// The Riccati solution handed in is what `lqr_with_pbh` would compute, and it is
-    /// not read when the PBH test refuses the pair: the refusal is the test's.
+    /// A Riccati solution computed before the call gives the gain of one computed in it,
+    /// and it is not read when the PBH test refuses the pair: the refusal is the test's.
     #[test]
     fn a_riccati_solution_computed_beside_the_pbh_test_is_read_only_after_it() {
         let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, -4.0, -0.1, 0.0, 0.0, 0.0, 0.0]);
@@ -379,15 +375,18 @@ mod tests {
         let (q, r) = (DMatrix::identity(3, 3), DMatrix::identity(2, 2));
         let pbh = crate::gain_design::pbh_test(&a, &b, STABILISABILITY_TOLERANCE).unwrap();
         let p = care(&a, &b, &q, &r, RiccatiOptions::default());
-        let beside = lqr_with_pbh_and_riccati(&a, &b, &q, &r, &pbh, || p).unwrap();
-        assert_eq!(beside.k, lqr_with_pbh(&a, &b, &q, &r, &pbh).unwrap().k);
+        let beside = lqr_with_pbh(&a, &b, &q, &r, &pbh, || p).unwrap();
+        let inside = lqr_with_pbh(&a, &b, &q, &r, &pbh, || {
+            care(&a, &b, &q, &r, RiccatiOptions::default())
+        });
+        assert_eq!(beside.k, inside.unwrap().k);
 
         let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1.0]);
         let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
         let (q, r) = (DMatrix::identity(2, 2), DMatrix::identity(1, 1));
         let pbh = crate::gain_design::pbh_test(&a, &b, STABILISABILITY_TOLERANCE).unwrap();
         let mut read = false;
-        let refused = lqr_with_pbh_and_riccati(&a, &b, &q, &r, &pbh, || {
+        let refused = lqr_with_pbh(&a, &b, &q, &r, &pbh, || {
             read = true;
             Err(DesignError::Singular("not to be seen".into()))
         });
