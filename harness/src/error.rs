@@ -35,6 +35,11 @@ pub enum HarnessError {
         /// Simulated time reached, s, when one run was stopped.
         t: Option<f64>,
     },
+    /// Standard output was a pipe whose reader has gone (`slung diff a b | head`): the
+    /// command stops quietly with status 141, as a shell reports one stopped by SIGPIPE
+    /// (`cli::output`).
+    #[error("standard output was closed")]
+    OutputClosed,
     /// Anything else, said plainly.
     #[error("{0}")]
     Other(String),
@@ -42,10 +47,12 @@ pub enum HarnessError {
 
 impl HarnessError {
     /// The process exit status for this error: 128 + the signal number for an
-    /// interrupted run (130 for SIGINT, 143 for SIGTERM), 2 for every other error.
+    /// interrupted run (130 for SIGINT, 143 for SIGTERM), 141 when standard output was
+    /// closed (128 + SIGPIPE), 2 for every other error.
     pub fn exit_code(&self) -> u8 {
         match self {
             HarnessError::Interrupted { signal, .. } => (128 + signal).clamp(0, 255) as u8,
+            HarnessError::OutputClosed => 141,
             _ => 2,
         }
     }

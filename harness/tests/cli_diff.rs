@@ -148,3 +148,24 @@ fn non_numeric_cells_and_bad_files_are_errors() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/a.csv"));
 }
+
+/// A reader that stops reading (`slung diff a b | head -1`) ends the command quietly with
+/// 141, as a shell reports one stopped by SIGPIPE: no panic, no message.
+#[test]
+fn a_closed_standard_output_ends_quietly_with_141() {
+    let d = tempfile::tempdir().unwrap();
+    let pa = write(d.path(), "a.csv", A);
+    let pb = write(d.path(), "b.csv", A);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_slung"))
+        .args(["diff", pa.to_str().unwrap(), pb.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the slung binary runs");
+    // Close the reading end before the command has read its traces.
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.is_empty(), "{err}");
+    assert_eq!(o.status.code(), Some(141));
+}

@@ -121,14 +121,14 @@ fn tempfile_dir() -> Result<PathBuf, HarnessError> {
 
 /// Runs it: one table row per scenario.
 pub fn execute(a: BenchArgs) -> Result<(), HarnessError> {
-    println!(
+    outln!(
         "| scenario | plant | steps | rows | loop µs/step | loop × real time | slung run s | \
          slung run × real time | not the loop |"
-    );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    )?;
+    outln!("|---|---|---|---|---|---|---|---|---|")?;
     for path in &a.scenarios {
         let f = bench(path, a.plant, a.repeat, a.format)?;
-        println!(
+        outln!(
             "| {} | {} | {} | {} | {:.3} | {:.0} | {:.4} | {:.0} | {:.0} % |",
             f.name,
             a.plant.name(),
@@ -139,7 +139,7 @@ pub fn execute(a: BenchArgs) -> Result<(), HarnessError> {
             f.run_seconds,
             f.duration / f.run_seconds,
             100.0 * (1.0 - f.loop_seconds / f.run_seconds).max(0.0)
-        );
+        )?;
     }
     Ok(())
 }

@@ -37,6 +37,6 @@ pub fn execute(a: CheckGainsArgs) -> Result<bool, HarnessError> {
             ex_max: a.ex_max,
         },
     )?;
-    println!("{report}");
+    outln!("{report}")?;
     Ok(report.all_hold())
 }

@@ -28,7 +28,7 @@ pub fn execute(a: CheckModelArgs) -> Result<(), HarnessError> {
     match urdf_kind(&a.file).map_err(err)? {
         UrdfKind::Vehicle => {
             let v = read_urdf(&a.file).map_err(err)?;
-            print!("{}", report(&file, &v));
+            out!("{}", report(&file, &v))?;
         }
         UrdfKind::Assembly => {
             let v = read_assembly_urdf(&a.file).map_err(err)?;
@@ -36,7 +36,7 @@ pub fn execute(a: CheckModelArgs) -> Result<(), HarnessError> {
                 path: a.file.clone(),
                 message: e.to_string(),
             })?;
-            print!("{}", assembly_report(&file, &v));
+            out!("{}", assembly_report(&file, &v))?;
         }
     }
     Ok(())

@@ -421,11 +421,11 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
         let (name, text) = hover_and_swing(m, &scenario_dir)?;
         let path = scenario_dir.join(format!("{name}.toml"));
         write_text_atomic(&path, &text)?;
-        println!(
+        outln!(
             "{}: wrote the hover-and-swing scenario {}",
             m.display(),
             path.display()
-        );
+        )?;
         files.push(path);
     }
     if files.is_empty() {
@@ -442,19 +442,19 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
     if files.len() == 1 {
         let (study, report) = crossval_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)
             .map_err(crate::interrupt::or_interrupted)?;
-        print!("{}", describe(&study, &report));
+        out!("{}", describe(&study, &report))?;
         let mut pass = study.pass;
         if a.peer.is_some() {
             let peer = PeerOptions {
                 substeps: a.peer_substeps,
             };
             let tw = peer_file(&files[0], &a.ladder, a.long, a.horizon, &a.out, &peer)?;
-            print!("{}", tw.describe());
+            out!("{}", tw.describe())?;
             pass &= tw.pass;
         }
         if a.replay {
             let r = replay_file(&files[0], &a.ladder, a.long, a.horizon, &a.out)?;
-            println!("{}", crate::cli::replay::describe(&r));
+            outln!("{}", crate::cli::replay::describe(&r))?;
         }
         return Ok(pass);
     }
@@ -478,21 +478,20 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
                         let peer = PeerOptions {
                             substeps: a.peer_substeps,
                         };
-                        peer_file(f, &a.ladder, a.long, a.horizon, &dir, &peer).map(|tw| {
-                            print!("{}: {}", study.scenario, tw.describe());
+                        peer_file(f, &a.ladder, a.long, a.horizon, &dir, &peer).and_then(|tw| {
+                            out!("{}: {}", study.scenario, tw.describe())?;
                             study.pass &= tw.pass;
-                            (study, report)
+                            Ok((study, report))
                         })
                     }
                     r => r,
                 };
                 let r = match r {
-                    Ok(done) if a.replay => {
-                        replay_file(f, &a.ladder, a.long, a.horizon, &dir).map(|s| {
-                            println!("{}", crate::cli::replay::describe(&s));
-                            done
-                        })
-                    }
+                    Ok(done) if a.replay => replay_file(f, &a.ladder, a.long, a.horizon, &dir)
+                        .and_then(|s| {
+                            outln!("{}", crate::cli::replay::describe(&s))?;
+                            Ok(done)
+                        }),
                     r => r,
                 };
                 (f.clone(), r, t0.elapsed().as_secs_f64())
@@ -502,7 +501,7 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
     let wall = start.elapsed().as_secs_f64();
     if let Some(signal) = crate::interrupt::pending() {
         let done = results.iter().filter(|(_, r, _)| r.is_ok()).count();
-        eprintln!(
+        note!(
             "interrupted: {done} of {} scenarios finished, their reports are kept under {}",
             results.len(),
             a.out.display()
@@ -516,7 +515,7 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
     for (f, r, secs) in &results {
         match r {
             Ok((study, report)) => {
-                print!("{}", describe(study, report));
+                out!("{}", describe(study, report))?;
                 if study.pass {
                     passed += 1;
                 } else {
@@ -534,7 +533,7 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
                 );
             }
             Err(e) => {
-                eprintln!("error: {e}");
+                note!("error: {e}");
                 errors.push(format!("{}: {e}", f.display()));
                 let _ = writeln!(summary, "| {} | ERROR | – | {secs:.1} | – |", f.display());
             }
@@ -557,12 +556,12 @@ pub fn execute(a: CrossvalArgs) -> Result<bool, HarnessError> {
         what: "cannot write the summary",
         source,
     })?;
-    println!(
+    outln!(
         "{} scenarios: {passed} passed, {failed} failed, {} errors in {wall:.1} s on {threads} threads; summary: {}",
         results.len(),
         errors.len(),
         sp.display()
-    );
+    )?;
     if !errors.is_empty() {
         return Err(HarnessError::Other(format!(
             "{} scenario(s) could not be cross-validated:\n  {}",

@@ -50,7 +50,7 @@ pub fn execute(a: DiffArgs) -> Result<bool, HarnessError> {
             interpolate: a.interpolate,
         },
     )?;
-    println!(
+    outln!(
         "comparing {} with {}: {} columns over {} samples{} (atol {:e}, rtol {:e})",
         a.b.display(),
         a.a.display(),
@@ -63,13 +63,16 @@ pub fn execute(a: DiffArgs) -> Result<bool, HarnessError> {
         },
         a.atol,
         a.rtol
-    );
-    println!(
+    )?;
+    outln!(
         "{:<28} {:>14} {:>10} {:>16}",
-        "column", "max |a-b|", "at t", "first exceeds"
-    );
+        "column",
+        "max |a-b|",
+        "at t",
+        "first exceeds"
+    )?;
     for c in &d.columns {
-        println!(
+        outln!(
             "{:<28} {:>14.6e} {:>10.4} {:>16}",
             c.name,
             c.max_abs,
@@ -77,22 +80,22 @@ pub fn execute(a: DiffArgs) -> Result<bool, HarnessError> {
             c.first_exceeds
                 .map(|t| format!("{t:.4}"))
                 .unwrap_or_else(|| "-".into())
-        );
+        )?;
     }
     if !d.only_in_a.is_empty() {
-        println!("only in {}: {}", a.a.display(), d.only_in_a.join(", "));
+        outln!("only in {}: {}", a.a.display(), d.only_in_a.join(", "))?;
     }
     if !d.only_in_b.is_empty() {
-        println!("only in {}: {}", a.b.display(), d.only_in_b.join(", "));
+        outln!("only in {}: {}", a.b.display(), d.only_in_b.join(", "))?;
     }
     if let Some(m) = &d.span_mismatch {
-        println!("different spans: {m}");
+        outln!("different spans: {m}")?;
     }
     match d.first_divergence() {
-        Some((t, col)) => println!("first divergence: t = {t} s in `{col}`"),
-        None => println!("no column exceeds the tolerance"),
+        Some((t, col)) => outln!("first divergence: t = {t} s in `{col}`")?,
+        None => outln!("no column exceeds the tolerance")?,
     }
     let agrees = d.agrees(!a.columns.is_empty());
-    println!("{}", if agrees { "SAME" } else { "DIFFERENT" });
+    outln!("{}", if agrees { "SAME" } else { "DIFFERENT" })?;
     Ok(agrees)
 }

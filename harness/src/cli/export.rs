@@ -48,7 +48,7 @@ pub fn execute(a: ExportArgs) -> Result<(), HarnessError> {
         message,
     })?;
     write_new(&a.out, &text, a.force)?;
-    eprintln!(
+    note!(
         "wrote {}: \"{}\" as {} ({} bodies, {} vehicle(s), point-mass links at {} kg m²)",
         a.out.display(),
         system.name(),

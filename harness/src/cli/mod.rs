@@ -5,6 +5,9 @@
 //! ran but a comparison or check failed (a trace difference, a failed verdict), 2 on any
 //! error (bad input, a diverging simulation, an unwritable file).
 
+#[macro_use]
+mod output;
+
 pub mod bench;
 pub mod check_gains;
 pub mod check_model;

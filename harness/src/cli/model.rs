@@ -198,7 +198,7 @@ pub fn execute(a: ModelArgs) -> Result<(), HarnessError> {
     if write_out(&a, &text)? {
         return Ok(());
     }
-    eprintln!(
+    note!(
         "wrote {}: \"{}\", {} cable link(s), total mass {} kg, hover thrust {} N{}",
         a.out.display(),
         model.name,
@@ -217,7 +217,7 @@ pub fn execute(a: ModelArgs) -> Result<(), HarnessError> {
 /// output for `-` (then returns true: nothing more is printed).
 fn write_out(a: &ModelArgs, text: &str) -> Result<bool, HarnessError> {
     if a.out.as_os_str() == "-" {
-        print!("{text}");
+        out!("{text}")?;
         return Ok(true);
     }
     let mut f = std::fs::OpenOptions::new()
@@ -282,7 +282,7 @@ fn execute_assembly(a: &ModelArgs) -> Result<(), HarnessError> {
     if write_out(a, &text)? {
         return Ok(());
     }
-    eprintln!(
+    note!(
         "wrote {}: assembly \"{}\", {} quadrotor(s), {} cable link(s), total mass {} kg, \
          total hover thrust {} N",
         a.out.display(),

@@ -21,8 +21,8 @@ pub struct PlotArgs {
 pub fn execute(a: PlotArgs) -> Result<(), HarnessError> {
     let written = crate::plot::plot_dir(&a.dir, a.out.as_deref())?;
     for p in &written {
-        println!("{}", p.display());
+        outln!("{}", p.display())?;
     }
-    eprintln!("wrote {} plots", written.len());
+    note!("wrote {} plots", written.len());
     Ok(())
 }

@@ -68,6 +68,6 @@ pub fn execute(a: ReplayArgs) -> Result<(), HarnessError> {
             interpolate: a.interpolate,
         },
     )?;
-    eprintln!("{}", describe(&s));
+    note!("{}", describe(&s));
     Ok(())
 }

@@ -46,9 +46,9 @@ pub fn execute(a: RoaArgs) -> Result<Verdict, HarnessError> {
     };
     let s = roa::run(&file, &options)?;
     for m in &s.maps {
-        eprintln!("wrote {}", m.display());
+        note!("wrote {}", m.display());
     }
-    eprintln!(
+    note!(
         "{} cases ({} run now): {} converged, {} diverged, {} failed; {}",
         s.sweep.cases,
         s.sweep.ran,
@@ -58,7 +58,7 @@ pub fn execute(a: RoaArgs) -> Result<Verdict, HarnessError> {
         s.report.display()
     );
     if s.domain_drawn {
-        eprintln!(
+        note!(
             "{} cases inside the proved domain; {} (case, plant) did not converge{}",
             s.inside,
             s.violations.len(),
@@ -69,7 +69,7 @@ pub fn execute(a: RoaArgs) -> Result<Verdict, HarnessError> {
             }
         );
     } else {
-        eprintln!("no proved domain on these axes (the report says why)");
+        note!("no proved domain on these axes (the report says why)");
     }
     Ok(Verdict::from(s.violations.is_empty()))
 }

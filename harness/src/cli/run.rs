@@ -275,7 +275,7 @@ pub fn execute(a: RunArgs) -> Result<(), HarnessError> {
                 interpolate: false,
             },
         )?;
-        eprintln!("{}", crate::cli::replay::describe(&s));
+        note!("{}", crate::cli::replay::describe(&s));
     }
     Ok(())
 }
@@ -293,7 +293,7 @@ fn finish(
 ) -> Result<(), HarnessError> {
     let (steps, wall, duration) = timing;
     let factor = duration / wall.max(1e-12);
-    eprintln!(
+    note!(
         "{name}: {steps} steps on the {plant} plant in {wall:.3} s ({}× real time); wrote {}{} and run.json",
         if factor >= 10.0 {
             format!("{factor:.0}")
@@ -309,7 +309,7 @@ fn finish(
     );
     if a.plots {
         let written = crate::plot::plot_dir(dir, None)?;
-        eprintln!(
+        note!(
             "wrote {} plots to {}",
             written.len(),
             dir.join("plots").display()
@@ -383,7 +383,7 @@ fn failed_run(
     };
     match error {
         e @ HarnessError::Interrupted { .. } => {
-            eprintln!("{}: {e}; kept {kept}; {untouched}", o.source.display());
+            note!("{}: {e}; kept {kept}; {untouched}", o.source.display());
             e
         }
         e => HarnessError::Other(format!(

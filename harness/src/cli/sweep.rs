@@ -76,7 +76,7 @@ pub struct MergeArgs {
 pub fn execute(a: SweepArgs) -> Result<(), HarnessError> {
     if let Some(SweepCommand::Merge(m)) = a.command {
         let n = sweep::merge(&m.dirs, &m.out)?;
-        eprintln!(
+        note!(
             "merged {} folders: {n} cases into {}",
             m.dirs.len(),
             m.out.join(sweep::table::CSV_NAME).display()
@@ -96,7 +96,7 @@ pub fn execute(a: SweepArgs) -> Result<(), HarnessError> {
         progress: !a.quiet,
     };
     let s = sweep::run(&file, &options)?;
-    eprintln!(
+    note!(
         "{} cases ({} run now): {} converged, {} diverged, {} failed; {:.1} s, {:.0} cases/min; \
          {}",
         s.cases,
