@@ -3,7 +3,7 @@
 
 use std::convert::Infallible;
 
-use slung_geometry::{orthogonality_error, unit_norm_error};
+use slung_geometry::ManifoldDrift;
 use slung_models::{System, VehicleModel};
 use slung_plant::{Disturbance, Input, Plant, PlantError, Regressor, State, SystemState};
 
@@ -163,12 +163,12 @@ impl PlantState for State {
     }
 
     fn manifold_drift(&self) -> f64 {
-        orthogonality_error(&self.body.r).max(
-            self.links
-                .iter()
-                .map(|l| unit_norm_error(&l.q))
-                .fold(0.0, f64::max),
-        )
+        let mut drift = ManifoldDrift::default();
+        drift.rotation(&self.body.r);
+        for l in &self.links {
+            drift.direction(&l.q);
+        }
+        drift.value()
     }
 
     fn plant_error(never: Infallible) -> PlantError {

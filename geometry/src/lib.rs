@@ -8,12 +8,14 @@ pub mod attitude_error;
 pub mod frames;
 pub mod hat;
 pub mod link_error;
+pub mod manifold_drift;
 pub mod so3;
 pub mod sphere;
 
 pub use attitude_error::{AttitudeError, ErrorWeight};
 pub use hat::{hat, vee};
 pub use link_error::{link_errors, LinkErrors};
+pub use manifold_drift::ManifoldDrift;
 pub use so3::{dexp_inv, exp_so3, log_so3, orthogonality_error};
 pub use sphere::{exp_s2, project_tangent, unit_norm_error};
 

@@ -1,6 +1,6 @@
 //! The analytic assembly plant: the Ch. 4 vector field integrated by RKMK4.
 
-use slung_geometry::{orthogonality_error, unit_norm_error};
+use slung_geometry::ManifoldDrift;
 use slung_models::{PayloadAssembly, System};
 use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant, PlantError, SystemState};
 
@@ -107,14 +107,15 @@ impl PlantState for AssemblyState {
     }
 
     fn manifold_drift(&self) -> f64 {
-        let mut drift = orthogonality_error(&self.payload.r);
+        let mut drift = ManifoldDrift::default();
+        drift.rotation(&self.payload.r);
         for c in &self.carriers {
-            drift = drift.max(orthogonality_error(&c.r));
+            drift.rotation(&c.r);
             for l in &c.links {
-                drift = drift.max(unit_norm_error(&l.q));
+                drift.direction(&l.q);
             }
         }
-        drift
+        drift.value()
     }
 
     fn plant_error(e: PlantError) -> PlantError {
