@@ -30,8 +30,8 @@ pub struct TensionSolver {
     inv_length: Vec<f64>,
     /// −(1/mᵢ + 1/mᵢ₋₁): row i's diagonal before elimination.
     diag0: Vec<f64>,
-    /// The Thomas-eliminated diagonal.
-    diag: Vec<f64>,
+    /// 1/dᵢ of the Thomas-eliminated diagonal.
+    inv_diag: Vec<f64>,
     /// qᵢ·qᵢ₊₁/mᵢ: row i's super-diagonal, which is also row i+1's sub-diagonal.
     sup: Vec<f64>,
     /// The right-hand side, then the tensions Tᵢ.
@@ -56,7 +56,7 @@ impl TensionSolver {
             inv_mass,
             length: model.cable.iter().map(|l| l.length).collect(),
             inv_length: model.cable.iter().map(|l| 1.0 / l.length).collect(),
-            diag: vec![0.0; n],
+            inv_diag: vec![0.0; n],
             sup: vec![0.0; n],
             tension: vec![0.0; n],
         }
@@ -80,35 +80,41 @@ impl TensionSolver {
             &self.inv_length[..n],
             &self.diag0[..n],
         );
-        let (diag, sup, t) = (
-            &mut self.diag[..n],
+        let (inv_diag, sup, t) = (
+            &mut self.inv_diag[..n],
             &mut self.sup[..n],
             &mut self.tension[..n],
         );
         // Assembly and Thomas forward elimination in one pass (no pivoting needed:
         // irreducibly diagonally dominant). Row i is rod i+1 in the thesis' numbering,
         // masses i (above) and i+1 (below); its sub-diagonal is row i−1's super-diagonal
-        // (zero before row 0, so row 0 eliminates nothing).
-        let (mut sup_above, mut diag_above, mut t_above) = (0.0, 1.0, 0.0);
+        // (zero before row 0, so row 0 eliminates nothing). Each row keeps 1/dᵢ of its
+        // eliminated diagonal, so that one division a row is left and none is on the
+        // back-substitution's chain: the rows depend on each other through dᵢ₋₁, and a
+        // step is bound by these chains' latency more than by its instructions
+        // (docs/performance.md, "Latency").
+        let (mut sup_above, mut inv_diag_above, mut t_above) = (0.0, 1.0, 0.0);
         let mut forcing = links[0].q.dot(external_force) * inv_mass[0];
         for i in 0..n {
             let q = links[i].q;
             let qd = links[i].omega.cross(&q);
-            let w = sup_above / diag_above;
-            let d = diag0[i] - w * sup_above;
-            let r = forcing - self.length[i] * qd.norm_squared() - w * t_above;
+            // dᵢ = dᵢ⁰ − sᵢ₋₁²/dᵢ₋₁ and rᵢ − (sᵢ₋₁/dᵢ₋₁) rᵢ₋₁.
+            let d = diag0[i] - sup_above * sup_above * inv_diag_above;
+            let r =
+                forcing - self.length[i] * qd.norm_squared() - sup_above * inv_diag_above * t_above;
             forcing = 0.0;
             let s = match links.get(i + 1) {
                 Some(below) => q.dot(&below.q) * inv_mass[i + 1],
                 None => 0.0,
             };
-            (diag[i], sup[i], t[i]) = (d, s, r);
-            (sup_above, diag_above, t_above) = (s, d, r);
+            let inv_d = 1.0 / d;
+            (inv_diag[i], sup[i], t[i]) = (inv_d, s, r);
+            (sup_above, inv_diag_above, t_above) = (s, inv_d, r);
         }
         // Back-substitution.
         let mut t_below = 0.0;
         for i in (0..n).rev() {
-            t[i] = (t[i] - sup[i] * t_below) / diag[i];
+            t[i] = (t[i] - sup[i] * t_below) * inv_diag[i];
             t_below = t[i];
         }
         // Each mass's acceleration from the two tensions at it (Newton), and

@@ -37,8 +37,8 @@ use crate::chain_joint_force::{ChainEnd, JointForceSolver};
 /// Scratch of the structured solve, flat over all links (allocated once).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Structured {
-    /// Thomas-eliminated diagonal of each cable's tension matrix.
-    diag: Vec<f64>,
+    /// 1/d of the Thomas-eliminated diagonal of each cable's tension matrix.
+    inv_diag: Vec<f64>,
     /// Super-diagonal (= sub-diagonal: the matrix is symmetric).
     sup: Vec<f64>,
     /// The diagonal −(1/m_above + 1/m_below) of each row before elimination (constant).
@@ -65,7 +65,7 @@ impl Structured {
     pub fn new(p: &Prepared) -> Self {
         let n = p.link_count();
         Self {
-            diag: vec![0.0; n],
+            inv_diag: vec![0.0; n],
             sup: vec![0.0; n],
             diag0: p
                 .inv_mass_above
@@ -180,7 +180,7 @@ impl Structured {
             let inv_above = &p.inv_mass_above[off..off + n];
             let length = &p.length[off..off + n];
             let diag0 = &self.diag0[off..off + n];
-            let diag = &mut self.diag[off..off + n];
+            let inv_diag = &mut self.inv_diag[off..off + n];
             let sup = &mut self.sup[off..off + n];
             let u = &mut self.u[off..off + n];
             // Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the
@@ -190,7 +190,7 @@ impl Structured {
             // Thomas-eliminated in one pass (sub-diagonal = sup of the row above); the
             // right-hand side e_n of wᵢ is untouched by the elimination, so only its last
             // entry is ever needed, and the back-substitution waits for q·äᵢ (below).
-            let (mut sup_above, mut diag_above, mut u_above) = (0.0, 1.0, 0.0);
+            let (mut sup_above, mut inv_diag_above, mut u_above) = (0.0, 1.0, 0.0);
             for k in 0..n {
                 let q = links[k].q;
                 let mut r = -length[k] * links[k].omega.cross(&q).norm_squared();
@@ -204,15 +204,18 @@ impl Structured {
                 if k == 0 {
                     r += q.dot(&force[i]) * inv_above[0];
                 }
-                let f = sup_above / diag_above;
-                let d = diag0[k] - f * sup_above;
-                let r = r - f * u_above;
-                (diag[k], sup[k], u[k]) = (d, s_k, r);
-                (sup_above, diag_above, u_above) = (s_k, d, r);
+                // d_k = d_k⁰ − s_k−1²/d_k−1 and r_k − (s_k−1/d_k−1) r_k−1, with 1/d kept
+                // (one division a row, none on the back-substitution's chain, as in
+                // chain_tension.rs).
+                let d = diag0[k] - sup_above * sup_above * inv_diag_above;
+                let r = r - sup_above * inv_diag_above * u_above;
+                let inv_d = 1.0 / d;
+                (inv_diag[k], sup[k], u[k]) = (inv_d, s_k, r);
+                (sup_above, inv_diag_above, u_above) = (s_k, inv_d, r);
             }
             // Last row: u_n = (A⁻¹rᵢ)_n and w_n = (A⁻¹e_n)_n = 1/d_n.
-            let w_last = 1.0 / diag[n - 1];
-            u[n - 1] /= diag[n - 1];
+            let w_last = inv_diag[n - 1];
+            u[n - 1] *= w_last;
             self.w_last[i] = w_last;
             // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
             // effective mass κᵢ along the last link (κᵢ = −w_n > 0) plus a force. In the
@@ -266,7 +269,7 @@ impl Structured {
             // Thomas back-substitution of the eliminated rows, in place.
             let links = &links[..n];
             let s = links[n - 1].q.dot(&att);
-            let diag = &self.diag[off..off + n];
+            let inv_diag = &self.inv_diag[off..off + n];
             let sup = &self.sup[off..off + n];
             let tension = &mut self.u[off..off + n];
             // Back-substituted as uᵢ and wᵢ separately, then combined row by row (the
@@ -274,8 +277,8 @@ impl Structured {
             let (mut u_below, mut w_below) = (tension[n - 1], self.w_last[i]);
             tension[n - 1] = u_below - w_below * s;
             for k in (0..n - 1).rev() {
-                let u_k = (tension[k] - sup[k] * u_below) / diag[k];
-                let w_k = -sup[k] * w_below / diag[k];
+                let u_k = (tension[k] - sup[k] * u_below) * inv_diag[k];
+                let w_k = -sup[k] * w_below * inv_diag[k];
                 tension[k] = u_k - w_k * s;
                 (u_below, w_below) = (u_k, w_k);
             }
@@ -299,44 +302,51 @@ impl Structured {
     }
 }
 
-/// Solves A x = b for a symmetric positive definite 6×6 A by an unrolled Cholesky
+/// Solves A x = b for a symmetric positive definite 6×6 A by an unrolled LDLᵀ
 /// factorisation (reads the lower triangle). None when A is not positive definite.
-/// Why not nalgebra's: its generic Cholesky and triangular solves were ~8 % of an
-/// assembly step; at this size the loop overhead dominates. Index loops, because they
-/// spell the factorisation formulas Lⱼⱼ² = Aⱼⱼ − Σₖ Lⱼₖ², Lᵢⱼ = (Aᵢⱼ − Σₖ LᵢₖLⱼₖ)/Lⱼⱼ.
-/// Every loop runs over the full 0..6 with the triangle as a guard: constant trip counts,
-/// so the compiler unrolls them completely (triangular bounds it left as loops, half of
-/// this function's instructions); the guarded-off terms are never evaluated, so the
-/// arithmetic is exactly that of the triangular loops.
+/// Why not nalgebra's Cholesky: its generic factorisation and triangular solves were ~8 %
+/// of an assembly step; at this size the loop overhead dominates. Why LDLᵀ and not
+/// Cholesky: the columns are a chain (column j needs every earlier one), and LDLᵀ puts
+/// one division on it per column where Cholesky puts a square root and a division
+/// (docs/performance.md, "Latency"); it is as stable for a positive definite matrix.
+/// Index loops, because they spell the formulas Dⱼ = Aⱼⱼ − Σₖ Lⱼₖ²Dₖ,
+/// Lᵢⱼ = (Aᵢⱼ − Σₖ LᵢₖLⱼₖDₖ)/Dⱼ (k < j < i). Every loop runs over the full 0..6 with the
+/// triangle as a guard: constant trip counts, so the compiler unrolls them completely
+/// (triangular bounds it left as loops); the guarded-off terms are never evaluated, so
+/// the arithmetic is exactly that of the triangular loops.
 #[allow(clippy::needless_range_loop)]
 fn solve_spd6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
+    // l[i][k] = Lᵢₖ (k < i, the unit diagonal implied), ld[j][k] = LⱼₖDₖ.
     let mut l = [[0.0f64; 6]; 6];
-    let mut inv_diag = [0.0f64; 6];
+    let mut ld = [[0.0f64; 6]; 6];
+    let mut d = [0.0f64; 6];
+    let mut inv_d = [0.0f64; 6];
     for j in 0..6 {
-        let mut d = a[(j, j)];
+        let mut dj = a[(j, j)];
         for k in 0..6 {
             if k < j {
-                d -= l[j][k] * l[j][k];
+                ld[j][k] = l[j][k] * d[k];
+                dj -= l[j][k] * ld[j][k];
             }
         }
-        if !(d > 0.0 && d.is_finite()) {
+        if !(dj > 0.0 && dj.is_finite()) {
             return None;
         }
-        let dj = d.sqrt();
-        l[j][j] = dj;
-        inv_diag[j] = 1.0 / dj;
+        d[j] = dj;
+        inv_d[j] = 1.0 / dj;
         for i in 0..6 {
             if i > j {
                 let mut s = a[(i, j)];
                 for k in 0..6 {
                     if k < j {
-                        s -= l[i][k] * l[j][k];
+                        s -= l[i][k] * ld[j][k];
                     }
                 }
-                l[i][j] = s * inv_diag[j];
+                l[i][j] = s * inv_d[j];
             }
         }
     }
+    // L y = b, then Lᵀ x = D⁻¹ y.
     let mut y = [0.0f64; 6];
     for i in 0..6 {
         let mut s = b[i];
@@ -345,17 +355,17 @@ fn solve_spd6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
                 s -= l[i][k] * y[k];
             }
         }
-        y[i] = s * inv_diag[i];
+        y[i] = s;
     }
     let mut x = Vector6::zeros();
     for i in (0..6).rev() {
-        let mut s = y[i];
+        let mut s = y[i] * inv_d[i];
         for k in 0..6 {
             if k > i {
                 s -= l[k][i] * x[k];
             }
         }
-        x[i] = s * inv_diag[i];
+        x[i] = s;
     }
     Some(x)
 }
