@@ -70,8 +70,14 @@ pub(crate) struct JointForceSolver {
     end: ChainEnd,
     /// 1/mₖ, k = 0 … n.
     inv_mass: Vec<f64>,
-    /// βₖ = jₖ/lₖ², lₖ and 1/lₖ, k = 1 … n (index k − 1).
-    beta: Vec<f64>,
+    /// Per row (index k − 1), constants of the model computed once: μₖ = 1/mₖ + 1/mₖ₋₁
+    /// (1/mₖ₋₁ in an attached last row), 1/mₖ of the point below (0 in an attached last
+    /// row) and sβ with βₖ = jₖ/lₖ² and the transverse scaling s = μ/(μβ + 1) (see
+    /// `solve`).
+    mu: Vec<f64>,
+    inv_below: Vec<f64>,
+    transverse: Vec<f64>,
+    /// lₖ and 1/lₖ, k = 1 … n (index k − 1).
     length: Vec<f64>,
     inv_length: Vec<f64>,
     /// Xₖ = D̃ₖ⁻¹Uₖ (Uₖ = Bₖ/mₖ, the block of Jₖ₊₁ in row k), then nothing more.
@@ -89,13 +95,30 @@ impl JointForceSolver {
     /// (mass, length, inertia), vehicle first; `end` says whether the last point is free.
     pub fn new(vehicle_mass: f64, links: &[(f64, f64, f64)], end: ChainEnd) -> Self {
         let n = links.len();
+        let inv_mass: Vec<f64> = std::iter::once(vehicle_mass)
+            .chain(links.iter().map(|l| l.0))
+            .map(|m| 1.0 / m)
+            .collect();
+        let beta: Vec<f64> = links.iter().map(|l| l.2 / (l.1 * l.1)).collect();
+        let (mut mu, mut inv_below, mut transverse) = (vec![], vec![], vec![]);
+        for k in 1..=n {
+            let inv_above = inv_mass[k - 1];
+            let (m, below) = if end == ChainEnd::Attached && k == n {
+                (inv_above, 0.0)
+            } else {
+                (inv_mass[k] + inv_above, inv_mass[k])
+            };
+            let b = beta[k - 1];
+            mu.push(m);
+            inv_below.push(below);
+            transverse.push(m / (m * b + 1.0) * b);
+        }
         Self {
             end,
-            inv_mass: std::iter::once(vehicle_mass)
-                .chain(links.iter().map(|l| l.0))
-                .map(|m| 1.0 / m)
-                .collect(),
-            beta: links.iter().map(|l| l.2 / (l.1 * l.1)).collect(),
+            inv_mass,
+            mu,
+            inv_below,
+            transverse,
             length: links.iter().map(|l| l.1).collect(),
             inv_length: links.iter().map(|l| 1.0 / l.1).collect(),
             x: vec![Matrix3::zeros(); n],
@@ -126,20 +149,14 @@ impl JointForceSolver {
             let q = l.q;
             let attached_last = self.end == ChainEnd::Attached && k == n;
             let inv_above = self.inv_mass[k - 1];
-            let (mu, inv_below) = if attached_last {
-                (inv_above, 0.0)
-            } else {
-                (self.inv_mass[k] + inv_above, self.inv_mass[k])
-            };
+            let (mu, inv_below) = (self.mu[k - 1], self.inv_below[k - 1]);
             // The rod's equations with the transverse pair scaled by s = μ/(μβ + 1):
             // B = qqᵀ + sβP⊥ and sP⊥ in place of P⊥ (same solution), so that the
             // diagonal block −(μB + sP⊥) = −(μqqᵀ + s(μβ + 1)P⊥) is exactly −μI; without
             // the scaling the 3×3 inverses mixed rows of size μ and 1, and round-off grew
-            // as μ·n (2e-12 relative at n = 100).
-            let beta = self.beta[k - 1];
-            let scale = mu / (mu * beta + 1.0);
+            // as μ·n (2e-12 relative at n = 100). sβ is the model's (`transverse`).
             let qqt = q * q.transpose();
-            let b = qqt + (Matrix3::identity() - qqt) * (scale * beta);
+            let b = qqt + (Matrix3::identity() - qqt) * self.transverse[k - 1];
             // ρₖ: −F/m₀ in the first row; −g e₃ − F'/mₙ₋₁ in an attached last row (ä
             // apart); gravity cancels elsewhere.
             let mut rho = if k == 1 {
@@ -154,7 +171,7 @@ impl JointForceSolver {
             let lower = b * inv_above; // the block of Jₖ₋₁
             let diag = Matrix3::from_diagonal_element(-mu) - lower * x_above;
             let rhs = q * c - b * rho - lower * y_above;
-            let inv = diag.try_inverse().ok_or(Singular)?;
+            let inv = inverse3(&diag).ok_or(Singular)?;
             let upper = b * inv_below; // the block of Jₖ₊₁ (zero in a last row)
             x_above = inv * upper;
             y_above = inv * rhs;
@@ -219,9 +236,60 @@ impl JointForceSolver {
     }
 }
 
+/// M⁻¹ of a 3×3 matrix by its adjugate: the rows of M⁻¹ are the cross products of M's
+/// columns c₁ × c₂, c₂ × c₀, c₀ × c₁ over det M = c₀ · (c₁ × c₂), with one division
+/// for all nine entries. Why not nalgebra's `try_inverse`: it divides each cofactor by
+/// the determinant, nine divisions a row of this solve, and the divider bounds the step
+/// (docs/performance.md, "Latency"). None when det M is zero, as `try_inverse`.
+fn inverse3(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+    let r0 = c1.cross(&c2);
+    let det = c0.dot(&r0);
+    if det == 0.0 {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let (r1, r2) = (c2.cross(&c0), c0.cross(&c1));
+    Some(Matrix3::from_rows(&[
+        (r0 * inv_det).transpose(),
+        (r1 * inv_det).transpose(),
+        (r2 * inv_det).transpose(),
+    ]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_adjugate_inverse_is_an_inverse_and_matches_nalgebra() {
+        let mut tested = 0;
+        for k in 0..200usize {
+            let m = Matrix3::from_fn(|i, j| {
+                let n = (k * 9 + i * 3 + j) as f64;
+                (n * n * 0.371).sin() + (n * 1.93).cos()
+            });
+            let Some(reference) = m.try_inverse() else {
+                continue;
+            };
+            // Relative to the condition number, as any inverse's error is.
+            let cond = m.norm() * reference.norm();
+            if cond > 1e8 {
+                continue;
+            }
+            let inv = inverse3(&m).expect("invertible");
+            assert!((inv * m - Matrix3::identity()).norm() < 1e-15 * cond, "{m}");
+            assert!(
+                (inv - reference).norm() < 1e-15 * cond * reference.norm(),
+                "{m}"
+            );
+            tested += 1;
+        }
+        assert!(tested > 150, "{tested}");
+        assert!(inverse3(&Matrix3::zeros()).is_none());
+        let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
+        assert!(inverse3(&singular).is_none());
+    }
     use slung_geometry::project_tangent;
 
     /// A bent chain of `n` links with inertia `j`, and its link states.
