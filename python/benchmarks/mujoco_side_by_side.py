@@ -10,11 +10,15 @@ step, this script
 1. writes the model as MJCF with `slung export` (the same body tree as the rapier plant,
    point masses at the engine's link inertia) and a converged slung reference: the
    scenario at 16 RKMK4 substeps per 1 ms step, a trace row every step;
-2. times MuJoCo: `mj_step(model, data, nstep=N)` with RK4 at 1 ms from the reference's
-   first state and inputs, N the scenario's steps (in MuJoCo's own C loop: no Python per
-   step), the fastest of `--repeat` runs;
-3. times slung: `slung bench SCENARIO` (the run loop's µs per 1 ms step on the analytic
-   plant with the open-loop schedule, the fastest of twenty);
+2. times the two sides in alternation, `--repeat` rounds of one MuJoCo run and one slung
+   run each, so that a change of the host's speed (this project's machine is a shared
+   virtual machine) falls on both: MuJoCo is `mj_step(model, data, nstep=N)` with RK4 at
+   1 ms from the reference's first state and inputs, N the scenario's steps (in MuJoCo's
+   own C loop: no Python per step); slung is `slung bench SCENARIO --repeat 3` (the run
+   loop's µs per 1 ms step on the analytic plant with the open-loop schedule, the fastest
+   of three adjacent runs). Each side's time is its
+   fastest round; the speed-up is reported both as the ratio of the two fastest and as
+   the median over the rounds of each round's own ratio;
 4. measures each side's accuracy at that step against the converged reference: slung's
    1 ms run against it (largest position difference of any body over the run), and
    MuJoCo replaying the reference's inputs at 1 ms (python/mujoco_peer.py, one RK4 step
@@ -89,38 +93,54 @@ def positions(trace_path):
     return data.reshape(len(data), -1, 3)
 
 
-def mujoco_us_per_step(model_xml, trace_path, repeats):
-    """The fastest of `repeats` runs over the scenario's own length (held first inputs:
-    a longer run of the open-loop inputs leaves the scenario and can go unstable)."""
-    trace = mujoco_peer.Trace(str(trace_path))
-    peer = mujoco_peer.Peer(str(model_xml), trace)
-    peer.m.opt.timestep = STEP
-    steps = len(trace.rows) - 1
-    best = float("inf")
-    for _ in range(repeats):
-        peer.set_state(trace.rows[0])
-        peer.apply_inputs(trace.rows[0])
+class MujocoRun:
+    """One MuJoCo run over the scenario's own length (held first inputs: a longer run of
+    the open-loop inputs leaves the scenario and can go unstable)."""
+
+    def __init__(self, model_xml, trace_path):
+        self.trace = mujoco_peer.Trace(str(trace_path))
+        self.peer = mujoco_peer.Peer(str(model_xml), self.trace)
+        self.peer.m.opt.timestep = STEP
+        self.steps = len(self.trace.rows) - 1
+
+    def us_per_step(self):
+        self.peer.set_state(self.trace.rows[0])
+        self.peer.apply_inputs(self.trace.rows[0])
         start = time.perf_counter()
-        mujoco.mj_step(peer.m, peer.d, nstep=steps)
-        best = min(best, time.perf_counter() - start)
-    return best / steps * 1e6
+        mujoco.mj_step(self.peer.m, self.peer.d, nstep=self.steps)
+        return (time.perf_counter() - start) / self.steps * 1e6
 
 
 def slung_us_per_step(slung, scenario):
-    out = run([slung, "bench", str(scenario), "--repeat", "20"])
+    """One `slung bench` of the scenario (the fastest of three runs, so that one round's
+    figure is not a cold start): the loop's µs per step and `slung run`'s own end-to-end
+    real-time factor (scenario load, traces written) in the same bench."""
+    out = run([slung, "bench", str(scenario), "--repeat", "3"])
     for line in out.stdout.splitlines() + out.stderr.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if len(cells) >= 8 and cells[1] == "analytic":
-            # The loop's µs per step, and `slung run`'s own end-to-end real-time factor
-            # (scenario load, traces written) measured in the same bench.
             return float(cells[4]), float(cells[7])
     sys.exit(f"slung bench {scenario}: no analytic row in\n{out.stdout}")
+
+
+def side_by_side(mj, slung, scenario, rounds):
+    """`rounds` alternations of one MuJoCo and one slung run: each side's fastest, the
+    median of the rounds' own ratios, and slung run's best real-time factor."""
+    t_mj, t_sl, run_rt = [], [], []
+    for _ in range(rounds):
+        t_mj.append(mj.us_per_step())
+        t, rt = slung_us_per_step(slung, scenario)
+        t_sl.append(t)
+        run_rt.append(rt)
+    paired = float(np.median([m / s for m, s in zip(t_mj, t_sl)]))
+    return min(t_mj), min(t_sl), paired, max(run_rt)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--slung", default=str(ROOT / "target/release/slung"))
-    ap.add_argument("--repeat", type=int, default=20, help="MuJoCo timings (the fastest counts)")
+    ap.add_argument("--repeat", type=int, default=20,
+                    help="rounds of one MuJoCo and one slung run (the fastest of each counts)")
     a = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as t:
@@ -142,18 +162,20 @@ def main():
                  "--substeps", "1", "--json", str(peer_json)])
             report = json.loads(peer_json.read_text())
             mj_err = max(float(v["max"]["position"]) for v in report["bodies"].values())
-            t_mj = mujoco_us_per_step(xml, ref_trace, a.repeat)
-            t_sl, run_rt = slung_us_per_step(a.slung, scenario)
-            rows.append((name, t_mj, t_sl, mj_err, slung_err, run_rt))
+            t_mj, t_sl, paired, run_rt = side_by_side(
+                MujocoRun(xml, ref_trace), a.slung, scenario, a.repeat)
+            rows.append((name, t_mj, t_sl, paired, mj_err, slung_err, run_rt))
     print(f"MuJoCo {mujoco.__version__}, RK4 at {STEP * 1e3:g} ms; slung analytic plant, RKMK4 at "
           f"{STEP * 1e3:g} ms; errors: largest position difference of any body from slung at "
           f"{REFERENCE_SUBSTEPS} substeps, over the run\n")
-    print("| model | MuJoCo µs/step | slung µs/step | slung speed-up | MuJoCo error, m | slung error, m "
-          "| slung run, × real time |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
-    for name, t_mj, t_sl, e_mj, e_sl, run_rt in rows:
-        print(f"| {name} | {t_mj:.2f} | {t_sl:.2f} | {t_mj / t_sl:.1f}× | {e_mj:.2e} | {e_sl:.2e} "
-              f"| {run_rt:g} |")
+    print(f"{a.repeat} rounds, MuJoCo and slung alternating; µs/step: each side's fastest round; "
+          "speed-up: the ratio of the two fastest, and the median of the rounds' own ratios\n")
+    print("| model | MuJoCo µs/step | slung µs/step | slung speed-up | paired (median) "
+          "| MuJoCo error, m | slung error, m | slung run, × real time |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    for name, t_mj, t_sl, paired, e_mj, e_sl, run_rt in rows:
+        print(f"| {name} | {t_mj:.2f} | {t_sl:.2f} | {t_mj / t_sl:.1f}× | {paired:.1f}× "
+              f"| {e_mj:.2e} | {e_sl:.2e} | {run_rt:g} |")
 
 
 if __name__ == "__main__":
