@@ -51,10 +51,17 @@ pub struct AdaptiveLawX {
     pub bound: f64,
 }
 
+/// 1 − the relative distance from the ball's surface within which an estimate counts as
+/// on it ([`projected_rate`]).
+const ON_THE_BOUNDARY: f64 = 1.0 - 1e-12;
+
 /// The projected rate of eq. `adaptivelawx`: γy inside the ball or when pointing inward,
 /// γ(I − θ̄θ̄ᵀ/θ̄ᵀθ̄)y on the boundary when pointing outward. `y` is Wᵀ(e_v + c₁e_x).
 /// Returns the rate and whether the projection was active. In discrete time "on the
-/// boundary" is ‖θ̄‖ ≥ B_θ (see [`project_onto_ball`]).
+/// boundary" is ‖θ̄‖ ≥ B_θ(1 − 10⁻¹²): [`project_onto_ball`] puts the estimate back at
+/// ‖θ̄‖ = B_θ only to a few ulps, and with the bare ‖θ̄‖ ≥ B_θ the last bit decided, step
+/// by step, whether the rate was projected — a jump of γ(θ̄·y)/‖θ̄‖ in θ̄̇, and through it
+/// in Ȧ, Ä and Ω_d, from round-off (docs/crossval.md §2, measured in session 12).
 pub fn projected_rate(
     theta: &DVector<f64>,
     y: &DVector<f64>,
@@ -62,7 +69,7 @@ pub fn projected_rate(
     bound: f64,
 ) -> (DVector<f64>, bool) {
     let nt = theta.norm();
-    if nt < bound || theta.dot(y) <= 0.0 || nt == 0.0 {
+    if nt < bound * ON_THE_BOUNDARY || theta.dot(y) <= 0.0 || nt == 0.0 {
         (y * gamma, false)
     } else {
         let u = theta / nt;
@@ -171,6 +178,34 @@ mod tests {
         assert!(!a2);
         assert!((r2 + &y * 2.0).norm() < 1e-15);
         assert!((project_onto_ball(theta * 2.0, 5.0).norm() - 5.0).abs() < 1e-12);
+    }
+
+    /// An estimate put back on the ball is on its boundary whichever way the last bit of
+    /// its norm fell: the projection is active for every outward rate.
+    #[test]
+    fn an_estimate_put_back_on_the_ball_is_on_its_boundary() {
+        let y = DVector::from_vec(vec![0.3, -0.2, 0.5]);
+        let (mut inside, mut outside) = (0, 0);
+        for k in 0..2000 {
+            let s = |j: usize| ((k * 3 + j) as f64 * 0.917).sin();
+            let raw = DVector::from_vec(vec![s(0), s(1), s(2)]) * 3.0;
+            let theta = project_onto_ball(raw, 0.5);
+            if theta.norm() < 0.5 {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+            let (rate, active) = projected_rate(&theta, &y, 1.0, 0.5);
+            if theta.dot(&y) > 0.0 {
+                assert!(active, "{theta}");
+                assert!(rate.dot(&theta).abs() < 1e-15, "{theta}");
+            }
+        }
+        // Both sides of the last bit occur, so the test covers the case that decided.
+        assert!(inside > 100 && outside > 100, "{inside} {outside}");
+        // Inside by more than the tolerance: not on the boundary.
+        let theta = DVector::from_vec(vec![0.0, 0.0, 0.5 * (1.0 - 1e-9)]);
+        assert!(!projected_rate(&theta, &y, 1.0, 0.5).1);
     }
 
     #[test]
