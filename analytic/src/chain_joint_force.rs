@@ -260,6 +260,7 @@ fn inverse3(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use slung_geometry::project_tangent;
 
     #[test]
     fn the_adjugate_inverse_is_an_inverse_and_matches_nalgebra() {
@@ -290,7 +291,6 @@ mod tests {
         let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
         assert!(inverse3(&singular).is_none());
     }
-    use slung_geometry::project_tangent;
 
     /// A bent chain of `n` links with inertia `j`, and its link states.
     fn chain(n: usize, j: f64) -> (Vec<(f64, f64, f64)>, Vec<LinkState>) {
