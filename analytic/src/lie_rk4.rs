@@ -1,5 +1,5 @@
 //! The RKMK4 of [`crate::rkmk4`] on the Ch. 3 state ℝ³ × ℝ³ × SO(3) × ℝ³ × (S² × ℝ³)ⁿ:
-//! R = R₀ exp(û_R), qᵢ = exp(û_qᵢ) qᵢ₀, with the exponentials and dexp⁻¹ of
+//! R = R₀ exp(û_R), qᵢ = exp(û_qᵢ) qᵢ₀, with the exponentials of
 //! `small_angle`: their Taylor series at the small arguments of an RK stage, equal to the
 //! closed forms of `slung_geometry` to an ulp (why: libm's sin, cos and tan were 15 % of a
 //! Ch. 3 step by callgrind, and a fifth of an assembly step).
@@ -71,8 +71,8 @@ impl LieGroupState for State {
         Ok(())
     }
 
-    fn to_algebra(k: &Rates, scale: f64, out: &mut Rates) {
-        out.correct_by_dexp_inv::<Series>(k, scale);
+    fn add_bracket(a: &Rates, coef: f64, out: &mut Rates) {
+        out.add_bracket(a, coef);
     }
 
     fn apply(&self, k: &Rates, scale: f64, out: &mut State) {

@@ -10,7 +10,7 @@ use crate::rkmk4::So3Maps;
 /// order), which the assembly's state space extends by the vehicle attitudes: a rigid body
 /// on SE(3) with links on S² is one state space in both chapters, so its RKMK4 moves are
 /// written here once.
-#[derive(Clone, Debug, Default)]
+#[derive(Debug, Default)]
 pub struct Rates {
     /// ẋ = v, m/s.
     pub x_dot: Vec3,
@@ -28,6 +28,28 @@ pub struct Rates {
     pub power: f64,
 }
 
+impl Clone for Rates {
+    fn clone(&self) -> Self {
+        Self {
+            q_generator: self.q_generator.clone(),
+            link_omega_dot: self.link_omega_dot.clone(),
+            ..*self
+        }
+    }
+
+    /// Into the vectors already there (the derived one would allocate new ones): the
+    /// RKMK4 step copies a stage's rates every step.
+    fn clone_from(&mut self, source: &Self) {
+        self.x_dot = source.x_dot;
+        self.v_dot = source.v_dot;
+        self.r_generator = source.r_generator;
+        self.omega_dot = source.omega_dot;
+        self.q_generator.clone_from(&source.q_generator);
+        self.link_omega_dot.clone_from(&source.link_omega_dot);
+        self.power = source.power;
+    }
+}
+
 impl Rates {
     /// Zeroed rates for `n` links.
     pub fn with_links(n: usize) -> Self {
@@ -38,14 +60,14 @@ impl Rates {
         }
     }
 
-    /// `self`, the rates at an RKMK4 stage with algebra coordinates u = scale·k, turned
-    /// into u̇ in place: dexp⁻¹_{−u} for the body-trivialised rotation, dexp⁻¹_u for each
-    /// link, the vector parts unchanged (docs/derivation-ch3.md §6).
+    /// `self` += coef·[a, self] on the generators (docs/derivation-ch3.md §6): the
+    /// body-trivialised rotation's bracket is −a × b (Ṙ = RΩ̂ acts on the right), a link's
+    /// a × b (q̇ = ω̂q acts on the left); the vector parts unchanged.
     #[inline]
-    pub(crate) fn correct_by_dexp_inv<M: So3Maps>(&mut self, k: &Rates, scale: f64) {
-        self.r_generator = M::rotation_rate(&k.r_generator, scale, &self.r_generator);
-        for (g, kg) in self.q_generator.iter_mut().zip(&k.q_generator) {
-            *g = M::direction_rate(kg, scale, g);
+    pub(crate) fn add_bracket(&mut self, a: &Rates, coef: f64) {
+        self.r_generator = rotation_bracket_added(&a.r_generator, coef, &self.r_generator);
+        for (g, ag) in self.q_generator.iter_mut().zip(&a.q_generator) {
+            *g = direction_bracket_added(ag, coef, g);
         }
     }
 
@@ -110,4 +132,16 @@ impl Rates {
         ]
         .into_iter()
     }
+}
+
+/// b + coef·[a, b] in the algebra of a body-trivialised rotation, [a, b] = −a × b.
+#[inline]
+pub(crate) fn rotation_bracket_added(a: &Vec3, coef: f64, b: &Vec3) -> Vec3 {
+    b - a.cross(b) * coef
+}
+
+/// b + coef·[a, b] in the algebra of a link direction, [a, b] = a × b.
+#[inline]
+pub(crate) fn direction_bracket_added(a: &Vec3, coef: f64, b: &Vec3) -> Vec3 {
+    b + a.cross(b) * coef
 }

@@ -4,29 +4,40 @@
 //!
 //! A step writes the new state as group elements acting on the old one — a rotation
 //! R = R⁰ exp(û) (body generator, Ṙ = RΩ̂), a link direction q = exp(û) q⁰ (inertial
-//! generator, q̇ = ω̂q) — and the vector parts as sums, and integrates the algebra
-//! coordinates u from 0 with the classical RK4 tableau c = (0, ½, ½, 1):
+//! generator, q̇ = ω̂q) — and the vector parts as sums. The algebra coordinates u obey
+//! u̇ = dexp⁻¹_u(ξ(exp(u)·y⁰)) from u = 0, and the classical RK4 tableau c = (0, ½, ½, 1)
+//! is applied to that equation in the form of Munthe-Kaas with only the commutators its
+//! order conditions need (Iserles, Munthe-Kaas, Nørsett & Zanna, *Lie-group methods*,
+//! Acta Numerica 2000, §5; docs/derivation-ch3.md §6), with kᵢ = h ξᵢ the raw stage rates:
 //!
-//!   u̇ = dexp⁻¹_{−u}(Ω) for a rotation, u̇ = dexp⁻¹_u(ω) for a link,
+//!   u₂ = ½k₁,  u₃ = ½k₂ − ⅛[k₁, k₂],  u₄ = k₃,
+//!   u  = ⅙(k₁ + 2k₂ + 2k₃ + k₄) − 1⁄12 [k₁, k₄],
 //!
-//! with the exact dexp⁻¹ of so(3), and u = h/6 (k₁ + 2k₂ + 2k₃ + k₄). Rotations and link
-//! directions are only ever multiplied by exponentials, so they stay on SO(3) and S² to
-//! round-off with no local coordinates and no renormalisation; the local error is O(h⁵),
-//! the global O(h⁴). The link rates ω are integrated in ℝ³ and, after the step, projected
-//! on the tangent plane of the new q (an O(h⁵) change, so the order is kept) so that
-//! q·ω = 0 holds to round-off. The work of the inputs and disturbances is integrated with
-//! the same stages, so E − W is conserved to the method's order.
+//! where [a, b] = a × b for a link (left action) and −a × b for a body-trivialised
+//! rotation. It is RKMK4 with dexp⁻¹ replaced by the terms that reach O(h⁴): two cross
+//! products per component and step where the full dexp⁻¹ of each stage took six and a
+//! series. Rotations and link directions are only ever multiplied by exponentials, so they
+//! stay on SO(3) and S² to round-off with no local coordinates and no renormalisation; the
+//! local error is O(h⁵), the global O(h⁴). The link rates ω are integrated in ℝ³ and,
+//! after the step, projected on the tangent plane of the new q (an O(h⁵) change, so the
+//! order is kept) so that q·ω = 0 holds to round-off. The work of the inputs and
+//! disturbances is integrated with the same stages, so E − W is conserved to the method's
+//! order.
 //!
 //! [`LieGroupState`] is what a state space supplies: its rates, how they move a state
-//! (its own exponential maps), the dexp⁻¹ correction and the rate evaluation; [`Rkmk4`]
-//! is the rest, for all of them. [`So3Maps`] is the choice of exponentials (both plants use
-//! the series of `small_angle`, exact to round-off at a stage's small angles); the moves of one
-//! rotation and one link direction are written once on it.
+//! (its own exponential maps), the brackets of its algebras and the rate evaluation;
+//! [`Rkmk4`] is the rest, for all of them. [`So3Maps`] is the choice of exponentials (both
+//! plants use the series of `small_angle`, exact to round-off at a stage's small angles);
+//! the moves of one rotation and one link direction are written once on it.
 
 use std::fmt::Debug;
 
 use slung_geometry::{project_tangent, Mat3, Vec3};
 use slung_plant::LinkState;
+
+/// 1/6, the weight of RK4's combination, multiplied: a division per component was a
+/// visible share of the step (the divider is slow; 1/6 rounded costs at most an ulp).
+const SIXTH: f64 = 1.0 / 6.0;
 
 /// The maps of so(3) a state space is integrated with, and the RKMK4 moves built on them
 /// (the same for every rotation and every link direction, whichever maps they use).
@@ -35,8 +46,6 @@ pub(crate) trait So3Maps {
     fn exp_so3(u: &Vec3) -> Mat3;
     /// The action of exp(û) on a direction q ∈ S².
     fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3;
-    /// dexp⁻¹_u(w).
-    fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3;
 
     /// A body-trivialised rotation moved by u = scale·k: R = R⁰ exp(û) (Ṙ = RΩ̂).
     #[inline]
@@ -48,18 +57,6 @@ pub(crate) trait So3Maps {
     #[inline]
     fn move_direction(q: &Vec3, k: &Vec3, scale: f64) -> Vec3 {
         Self::exp_s2(&(k * scale), q)
-    }
-
-    /// u̇ = dexp⁻¹_{−u}(Ω) of a body-trivialised rotation at u = scale·k, Ω its stage rate.
-    #[inline]
-    fn rotation_rate(k: &Vec3, scale: f64, omega: &Vec3) -> Vec3 {
-        Self::dexp_inv(&(-k * scale), omega)
-    }
-
-    /// u̇ = dexp⁻¹_u(ω) of a link direction at u = scale·k, ω its stage rate.
-    #[inline]
-    fn direction_rate(k: &Vec3, scale: f64, omega: &Vec3) -> Vec3 {
-        Self::dexp_inv(&(k * scale), omega)
     }
 }
 
@@ -89,10 +86,10 @@ pub(crate) trait LieGroupState: Clone {
         out: &mut Self::Rates,
     ) -> Result<(), Self::Error>;
 
-    /// Turns `out`, the rates at the stage with algebra coordinates u = scale·k, into u̇
-    /// in place: dexp⁻¹_{−u} for the rotations, dexp⁻¹_u for the links, the vector parts
-    /// unchanged.
-    fn to_algebra(k: &Self::Rates, scale: f64, out: &mut Self::Rates);
+    /// `out` += coef·[a, out] for every rotation and link generator (the bracket of its
+    /// algebra: [a, b] = a × b for a link, −a × b for a body-trivialised rotation), the
+    /// vector parts and the power unchanged.
+    fn add_bracket(a: &Self::Rates, coef: f64, out: &mut Self::Rates);
 
     /// `out` = the state reached from `self` by the algebra coordinates u = scale·k
     /// (every component but the time).
@@ -116,6 +113,8 @@ pub(crate) trait LieGroupState: Clone {
 #[derive(Clone, Debug)]
 pub(crate) struct Rkmk4<S: LieGroupState> {
     k: [S::Rates; 4],
+    /// u₃/(½h) = k₂ − (h/4)[k₁, k₂], the third stage's coordinates.
+    u3: S::Rates,
     scratch: S::Scratch,
     stage: S,
 }
@@ -125,6 +124,7 @@ impl<S: LieGroupState> Rkmk4<S> {
     pub fn new(template: &S, rates: S::Rates, scratch: S::Scratch) -> Self {
         Self {
             k: std::array::from_fn(|_| rates.clone()),
+            u3: rates.clone(),
             scratch,
             stage: template.clone(),
         }
@@ -139,40 +139,40 @@ impl<S: LieGroupState> Rkmk4<S> {
         input: &S::Input,
         h: f64,
     ) -> Result<f64, S::Error> {
-        let c = [0.0, 0.5, 0.5, 1.0];
-        for s in 0..4 {
-            let (prev, rest) = self.k.split_at_mut(s);
-            let out = &mut rest[0];
-            if s == 0 {
-                // u = 0: the stage is the state itself and dexp⁻¹₀ is the identity.
-                S::evaluate(field, &mut self.scratch, state, input, out)?;
-            } else {
-                // u of this stage: c[s]·h·k[s−1].
-                let kp = &prev[s - 1];
-                let scale = c[s] * h;
-                state.apply(kp, scale, &mut self.stage);
-                self.stage.set_time(state.time() + scale);
-                S::evaluate(field, &mut self.scratch, &self.stage, input, out)?;
-                S::to_algebra(kp, scale, out);
-            }
-        }
-        // u = h/6 (k₁ + 2k₂ + 2k₃ + k₄), combined in place into k[0].
-        let (k0, rest) = self.k.split_at_mut(1);
-        let k0 = &mut k0[0];
-        let (k1, k2, k3) = (&rest[0], &rest[1], &rest[2]);
-        for (((a, b), c), d) in S::parts_mut(k0)
-            .zip(S::parts(k1))
+        let [k1, k2, k3, k4] = &mut self.k;
+        let (t0, half) = (state.time(), 0.5 * h);
+        // k₁ at u₁ = 0: the stage is the state itself.
+        S::evaluate(field, &mut self.scratch, state, input, k1)?;
+        // k₂ at u₂ = ½h k₁.
+        state.apply(k1, half, &mut self.stage);
+        self.stage.set_time(t0 + half);
+        S::evaluate(field, &mut self.scratch, &self.stage, input, k2)?;
+        // k₃ at u₃ = ½h (k₂ − (h/4)[k₁, k₂]).
+        self.u3.clone_from(k2);
+        S::add_bracket(k1, -0.25 * h, &mut self.u3);
+        state.apply(&self.u3, half, &mut self.stage);
+        self.stage.set_time(t0 + half);
+        S::evaluate(field, &mut self.scratch, &self.stage, input, k3)?;
+        // k₄ at u₄ = h k₃.
+        state.apply(k3, h, &mut self.stage);
+        self.stage.set_time(t0 + h);
+        S::evaluate(field, &mut self.scratch, &self.stage, input, k4)?;
+        // u = h/6 (k₁ + 2k₂ + 2k₃ + k₄ − (h/2)[k₁, k₄]): the bracket folded into k₄, then
+        // the sum combined in place into k₁.
+        S::add_bracket(k1, -0.5 * h, k4);
+        for (((a, b), c), d) in S::parts_mut(k1)
             .zip(S::parts(k2))
             .zip(S::parts(k3))
+            .zip(S::parts(k4))
         {
             for (((a, b), c), d) in a.iter_mut().zip(b).zip(c).zip(d) {
-                *a = (*a + (*b + *c) * 2.0 + *d) / 6.0;
+                *a = (*a + (*b + *c) * 2.0 + *d) * SIXTH;
             }
         }
-        let (p0, p1, p2, p3) = (S::power(k0), S::power(k1), S::power(k2), S::power(k3));
-        let work = h * (p0 + 2.0 * (p1 + p2) + p3) / 6.0;
-        let t_next = state.time() + h;
-        state.apply(k0, h, &mut self.stage);
+        let (p1, p2, p3, p4) = (S::power(k1), S::power(k2), S::power(k3), S::power(k4));
+        let work = h * (p1 + 2.0 * (p2 + p3) + p4) * SIXTH;
+        let t_next = t0 + h;
+        state.apply(k1, h, &mut self.stage);
         std::mem::swap(state, &mut self.stage);
         state.set_time(t_next);
         for l in state.links_mut() {

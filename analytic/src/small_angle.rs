@@ -5,12 +5,11 @@
 //! (callgrind); the series are a few FMAs. Both analytic plants use them.
 //!
 //! Below θ² = 1e-2 the series are truncated after the θ¹⁰ term, so the first omitted term
-//! is below θ¹²/4.8e8 ≈ 2e-21 for cos, and θ¹⁰·5.3e-10 ≈ 5e-20 for the dexp⁻¹
-//! coefficient; below θ² = 1e-4 (the usual case) after the θ⁶ term, first omitted term
-//! < 2.5e-21 and < 1e-18: far below one ulp of the coefficients either way. The unit
+//! is below θ¹²/4.8e8 ≈ 2e-21 for cos; below θ² = 1e-4 (the usual case) after the θ⁶
+//! term, first omitted term < 2.5e-21: far below one ulp of the coefficients either way. The unit
 //! tests compare with the closed forms of `slung_geometry`.
 
-use slung_geometry::{dexp_inv, exp_s2, exp_so3, hat, Mat3, Vec3};
+use slung_geometry::{exp_s2, exp_so3, Mat3, Vec3};
 
 use crate::rkmk4::So3Maps;
 
@@ -27,10 +26,6 @@ impl So3Maps for Series {
     #[inline]
     fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3 {
         exp_s2_small(u, q)
-    }
-    #[inline]
-    fn dexp_inv(u: &Vec3, w: &Vec3) -> Vec3 {
-        dexp_inv_small(u, w)
     }
 }
 
@@ -93,28 +88,24 @@ pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
     if t2 >= SERIES_LIMIT {
         return cold(|| exp_so3(x));
     }
-    let (_, b, c) = rodrigues_coefficients(t2);
-    let h = hat(x);
-    Mat3::identity() + h * b + h * h * c
-}
-
-/// dexp⁻¹_u(w) (see `slung_geometry::dexp_inv`).
-#[inline]
-pub(crate) fn dexp_inv_small(u: &Vec3, w: &Vec3) -> Vec3 {
-    let t2 = u.norm_squared();
-    if t2 >= SERIES_LIMIT {
-        return cold(|| dexp_inv(u, w));
-    }
-    // (1 − (θ/2)cot(θ/2))/θ² = 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600 + θ⁸/47900160 + …
-    let c = if t2 < SHORT_SERIES_LIMIT {
-        // First omitted term θ⁶/1209600 < 1e-18, relative 1e-17.
-        1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0))
-    } else {
-        1.0 / 12.0
-            + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
-    };
-    let uw = u.cross(w);
-    w - uw * 0.5 + u.cross(&uw) * c
+    // Rodrigues, I + b x̂ + c x̂², with x̂² = x xᵀ − θ²I and 1 − cθ² = cos θ = a: the
+    // entries a δᵢⱼ + c xᵢxⱼ + b x̂ᵢⱼ directly (≈ 20 operations where the two matrix
+    // products took ≈ 80).
+    let (a, b, c) = rodrigues_coefficients(t2);
+    let cx = x * c;
+    let bx = x * b;
+    let (xy, xz, yz) = (cx.x * x.y, cx.x * x.z, cx.y * x.z);
+    Mat3::new(
+        a + cx.x * x.x,
+        xy - bx.z,
+        xz + bx.y,
+        xy + bx.z,
+        a + cx.y * x.y,
+        yz - bx.x,
+        xz - bx.y,
+        yz + bx.x,
+        a + cx.z * x.z,
+    )
 }
 
 #[cfg(test)]
@@ -140,10 +131,6 @@ mod tests {
                 "{u:?}"
             );
             assert!((exp_so3_small(&u) - exp_so3(&u)).norm() < 6e-16, "{u:?}");
-            assert!(
-                (dexp_inv_small(&u, &w) - dexp_inv(&u, &w)).norm() < 4e-16 * (1.0 + w.norm()),
-                "{u:?}"
-            );
         }
     }
 

@@ -1,6 +1,6 @@
 //! The RKMK4 of [`crate::rkmk4`] on the assembly state SO(3) × ℝ³ × SO(3)ⁿ × (S²)^{Σnᵢ}
 //! (with the velocities in ℝ³): R₀ = R₀⁰ exp(û₀) and Rᵢ = Rᵢ⁰ exp(ûᵢ) are both
-//! body-trivialised, q_ij = exp(û_ij) q_ij⁰. The exponentials and dexp⁻¹ are the series of
+//! body-trivialised, q_ij = exp(û_ij) q_ij⁰. The exponentials are the series of
 //! `small_angle`, as for Ch. 3, and an evaluation can fail (a singular payload system).
 
 use slung_geometry::Vec3;
@@ -8,6 +8,7 @@ use slung_plant::{AssemblyState, Input, LinkState, PlantError};
 
 use super::accelerations::AssemblyField;
 use super::prepared::Flat;
+use crate::rates::rotation_bracket_added;
 use crate::rkmk4::{LieGroupState, Rkmk4, So3Maps};
 use crate::small_angle::Series;
 use crate::Rates;
@@ -15,7 +16,7 @@ use crate::Rates;
 /// The rates of every state component, as the Lie-algebra generators that move it: the
 /// payload with every link (flat, in model order) and the power as for a Ch. 3 vehicle
 /// ([`Rates`]), and the attitude of each vehicle.
-#[derive(Clone, Debug, Default)]
+#[derive(Debug, Default)]
 pub(crate) struct AssemblyRates {
     /// ẋ₀, v̇₀, Ω₀ (body: the generator of Ṙ₀ = R₀Ω̂₀), Ω̇₀; the tangential part of
     /// ω_ij (inertial) and ω̇_ij, flat over links; the power of the inputs and
@@ -24,6 +25,24 @@ pub(crate) struct AssemblyRates {
     /// Ωᵢ (body) per vehicle: the generator of Ṙᵢ = RᵢΩ̂ᵢ.
     pub vehicle_r_generator: Vec<Vec3>,
     pub vehicle_omega_dot: Vec<Vec3>,
+}
+
+impl Clone for AssemblyRates {
+    fn clone(&self) -> Self {
+        Self {
+            payload_and_links: self.payload_and_links.clone(),
+            vehicle_r_generator: self.vehicle_r_generator.clone(),
+            vehicle_omega_dot: self.vehicle_omega_dot.clone(),
+        }
+    }
+
+    /// Into the vectors already there, as [`Rates::clone_from`].
+    fn clone_from(&mut self, source: &Self) {
+        self.payload_and_links.clone_from(&source.payload_and_links);
+        self.vehicle_r_generator
+            .clone_from(&source.vehicle_r_generator);
+        self.vehicle_omega_dot.clone_from(&source.vehicle_omega_dot);
+    }
 }
 
 /// The stepper of an assembly of `field`'s model, for states shaped like `template`, with
@@ -99,15 +118,15 @@ impl LieGroupState for AssemblyState {
         Ok(())
     }
 
-    fn to_algebra(k: &AssemblyRates, scale: f64, out: &mut AssemblyRates) {
+    fn add_bracket(a: &AssemblyRates, coef: f64, out: &mut AssemblyRates) {
         out.payload_and_links
-            .correct_by_dexp_inv::<Series>(&k.payload_and_links, scale);
-        for i in 0..out.vehicle_r_generator.len() {
-            out.vehicle_r_generator[i] = Series::rotation_rate(
-                &k.vehicle_r_generator[i],
-                scale,
-                &out.vehicle_r_generator[i],
-            );
+            .add_bracket(&a.payload_and_links, coef);
+        for (g, ag) in out
+            .vehicle_r_generator
+            .iter_mut()
+            .zip(&a.vehicle_r_generator)
+        {
+            *g = rotation_bracket_added(ag, coef, g);
         }
     }
 

@@ -45,8 +45,6 @@ pub(crate) struct Structured {
     diag0: Vec<f64>,
     /// The eliminated right-hand side rᵢ, then the tensions Tᵢ, N.
     u: Vec<f64>,
-    /// Per vehicle: w_i,nᵢ = (A⁻¹e_{nᵢ})_nᵢ, kg.
-    w_last: Vec<f64>,
     /// Per vehicle: Ω₀×(Ω₀×ρᵢ), the centripetal part of äᵢ in the body frame (the
     /// payload system and the back-substitution both need it).
     centripetal: Vec<Vec3>,
@@ -79,7 +77,6 @@ impl Structured {
                 })
                 .collect(),
             u: vec![0.0; n],
-            w_last: vec![0.0; p.model.carriers.len()],
             centripetal: vec![Vec3::zeros(); p.model.carriers.len()],
             rigid_mass: p.model.payload.mass + p.model.carriers.iter().map(last_mass).sum::<f64>(),
             rigid_moment: p
@@ -213,10 +210,10 @@ impl Structured {
                 (inv_diag[k], sup[k], u[k]) = (inv_d, s_k, r);
                 (sup_above, inv_diag_above, u_above) = (s_k, inv_d, r);
             }
-            // Last row: u_n = (A⁻¹rᵢ)_n and w_n = (A⁻¹e_n)_n = 1/d_n.
+            // Last row: u_n = (A⁻¹rᵢ)_n = r̃_n/d_n and w_n = (A⁻¹e_n)_n = 1/d_n (r̃_n stays
+            // for the back-substitution).
             let w_last = inv_diag[n - 1];
-            u[n - 1] *= w_last;
-            self.w_last[i] = w_last;
+            let u_last = u[n - 1] * w_last;
             // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
             // effective mass κᵢ along the last link (κᵢ = −w_n > 0) plus a force. In the
             // body frame, with äᵢ = a − ρ̂ᵢΩ̇₀ + Ω₀×(Ω₀×ρᵢ), its wrench about x₀ is
@@ -225,7 +222,7 @@ impl Structured {
             let q_body = r0.transpose() * links[n - 1].q;
             let moment_arm = rho.cross(&q_body);
             let kappa = -w_last;
-            let sigma = -u[n - 1] - kappa * q_body.dot(&centripetal);
+            let sigma = -u_last - kappa * q_body.dot(&centripetal);
             let z = Vector6::new(
                 q_body.x,
                 q_body.y,
@@ -265,22 +262,19 @@ impl Structured {
                 joints.accelerations(links, &att, &mut out.link_omega_dot[off..off + n]);
                 continue;
             }
-            // The tensions Tᵢ = uᵢ − wᵢ s, s = q_n·äᵢ, uᵢ = A⁻¹rᵢ and wᵢ = A⁻¹e_n by the
-            // Thomas back-substitution of the eliminated rows, in place.
+            // The tensions Tᵢ = A⁻¹(rᵢ − s e_n) = uᵢ − wᵢ s, s = q_n·äᵢ: the elimination
+            // of rᵢ − s e_n differs from that of rᵢ only in its last entry, r̃_n − s, so
+            // one Thomas back-substitution of the eliminated rows gives them, in place.
             let links = &links[..n];
             let s = links[n - 1].q.dot(&att);
             let inv_diag = &self.inv_diag[off..off + n];
             let sup = &self.sup[off..off + n];
             let tension = &mut self.u[off..off + n];
-            // Back-substituted as uᵢ and wᵢ separately, then combined row by row (the
-            // same operations as solving for both before the payload system).
-            let (mut u_below, mut w_below) = (tension[n - 1], self.w_last[i]);
-            tension[n - 1] = u_below - w_below * s;
+            let mut below = (tension[n - 1] - s) * inv_diag[n - 1];
+            tension[n - 1] = below;
             for k in (0..n - 1).rev() {
-                let u_k = (tension[k] - sup[k] * u_below) * inv_diag[k];
-                let w_k = -sup[k] * w_below * inv_diag[k];
-                tension[k] = u_k - w_k * s;
-                (u_below, w_below) = (u_k, w_k);
+                below = (tension[k] - sup[k] * below) * inv_diag[k];
+                tension[k] = below;
             }
             let inv_above = &p.inv_mass_above[off..off + n];
             let inv_length = &p.inv_length[off..off + n];
