@@ -20,7 +20,12 @@ pub struct Rates {
     pub r_generator: Vec3,
     /// Ω̇, rad/s², body frame.
     pub omega_dot: Vec3,
-    /// ωᵢ: the inertial generator of q̇ᵢ = ω̂ᵢ qᵢ (tangential part), rad/s.
+    /// ωᵢ: the inertial generator of q̇ᵢ = ω̂ᵢ qᵢ, rad/s: the stage state's ωᵢ itself.
+    /// Any generator field ξ with q̇ = ξ̂q serves RKMK4 (its order holds for every smooth
+    /// one); ωᵢ is tangent at the start of each step (projected after it) and leaves the
+    /// tangent plane at the stages by O(h²), which moves the result by less than the
+    /// method's error (docs/derivation-ch3.md §6). Its tangential part, taken until
+    /// session 13, cost a projection per link and evaluation.
     pub q_generator: Vec<Vec3>,
     /// ω̇ᵢ, rad/s², inertial.
     pub link_omega_dot: Vec<Vec3>,

@@ -141,9 +141,9 @@ impl VectorField {
         out.v_dot = x_ddot;
         out.r_generator = b.omega;
         out.omega_dot = omega_dot;
+        // The generator of q̇ᵢ = ωᵢ × qᵢ: ωᵢ itself (see `Rates::q_generator`).
         for (g, l) in out.q_generator.iter_mut().zip(&state.links) {
-            // Tangential part of ωᵢ: the generator of q̇ᵢ = ωᵢ × qᵢ.
-            *g = l.omega - l.q * l.q.dot(&l.omega);
+            *g = l.omega;
         }
         out.power = force.dot(&b.v) + moment.dot(&b.omega);
     }

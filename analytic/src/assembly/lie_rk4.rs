@@ -18,9 +18,9 @@ use crate::Rates;
 /// ([`Rates`]), and the attitude of each vehicle.
 #[derive(Debug, Default)]
 pub(crate) struct AssemblyRates {
-    /// ẋ₀, v̇₀, Ω₀ (body: the generator of Ṙ₀ = R₀Ω̂₀), Ω̇₀; the tangential part of
-    /// ω_ij (inertial) and ω̇_ij, flat over links; the power of the inputs and
-    /// disturbances, W.
+    /// ẋ₀, v̇₀, Ω₀ (body: the generator of Ṙ₀ = R₀Ω̂₀), Ω̇₀; ω_ij (inertial: the
+    /// generator of q̇_ij = ω̂_ij q_ij) and ω̇_ij, flat over links; the power of the inputs
+    /// and disturbances, W.
     pub payload_and_links: Rates,
     /// Ωᵢ (body) per vehicle: the generator of Ṙᵢ = RᵢΩ̂ᵢ.
     pub vehicle_r_generator: Vec<Vec3>,
@@ -99,7 +99,8 @@ impl LieGroupState for AssemblyState {
             out.vehicle_r_generator[i] = c.omega;
             out.vehicle_omega_dot[i] = flat.vehicle_angular_acceleration[i];
             let (first, last) = (prepared.offsets[i], prepared.offsets[i + 1]);
-            // ẋᵢ = v₀ + R₀(Ω₀ × ρᵢ) − Σⱼ l_ij q̇_ij (eq. `xi`), for the power of Fᵢ.
+            // ẋᵢ = v₀ + R₀(Ω₀ × ρᵢ) − Σⱼ l_ij q̇_ij (eq. `xi`), for the power of Fᵢ. The
+            // generator of each link is its ω as the state holds it (see `Rates`).
             let mut v = p.v + p.r * p.omega.cross(&prepared.model.carriers[i].attachment);
             for ((l, g), length) in c
                 .links
@@ -107,9 +108,8 @@ impl LieGroupState for AssemblyState {
                 .zip(&mut tree.q_generator[first..last])
                 .zip(&prepared.length[first..last])
             {
-                let tangent = l.omega - l.q * l.q.dot(&l.omega);
-                *g = tangent;
-                v -= tangent.cross(&l.q) * *length;
+                *g = l.omega;
+                v -= l.omega.cross(&l.q) * *length;
             }
             // Fᵢ = −fᵢRᵢe₃ + Δ_xi, as the solve applied it.
             power += field.force[i].dot(&v) + field.moment[i].dot(&c.omega);
