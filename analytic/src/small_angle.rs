@@ -1,15 +1,16 @@
 //! The so(3) and S² maps of the integrator, evaluated by their Taylor series when the
 //! argument is small — as it always is in an RK stage (θ = c h ‖ω‖, ~1e-2 at 1 ms) —
-//! and by `slung_geometry` otherwise. Why: sin, cos and tan of libm were a fifth of the
+//! and by libm's closed forms otherwise (the coefficients only: one Rodrigues formula
+//! per map for both). Why: sin, cos and tan of libm were a fifth of the
 //! cost of an assembly step (perf, 4 × 5 box) and 15 % of a Ch. 3 five-link step
 //! (callgrind); the series are a few FMAs. Both analytic plants use them.
 //!
 //! Below θ² = 1e-2 the series are truncated after the θ¹⁰ term, so the first omitted term
 //! is below θ¹²/4.8e8 ≈ 2e-21 for cos; below θ² = 1e-4 (the usual case) after the θ⁶
-//! term, first omitted term < 2.5e-21: far below one ulp of the coefficients either way. The unit
-//! tests compare with the closed forms of `slung_geometry`.
+//! term, first omitted term < 2.5e-21: far below one ulp of the coefficients either way.
+//! The unit tests compare with the closed forms of `slung_geometry`.
 
-use slung_geometry::{exp_s2, exp_so3, Mat3, Vec3};
+use slung_geometry::{Mat3, Vec3};
 
 use crate::rkmk4::So3Maps;
 
@@ -62,36 +63,41 @@ fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
     (a, b, c)
 }
 
-/// The closed forms, out of line: a stage's angle is almost never large, and keeping
-/// their libm calls out of the inlined series keeps the series' registers unspilled.
+/// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 ≥ SERIES_LIMIT by libm, as
+/// `slung_geometry::exp_s2` computes them there: out of line, since a stage's angle is
+/// almost never large. Only θ² crosses the call, so that the inlined hot path keeps its
+/// vectors in registers (a closure over u and q had u stored to the stack and the result
+/// passed through it on every call: ≈ 10 instructions a move).
 #[cold]
 #[inline(never)]
-fn cold<T>(f: impl FnOnce() -> T) -> T {
-    f()
+fn closed_form_coefficients(t2: f64) -> (f64, f64, f64) {
+    let t = t2.sqrt();
+    (t.cos(), t.sin() / t, (1.0 - t.cos()) / t2)
 }
 
-/// exp(û) q (see `slung_geometry::exp_s2`).
+/// The coefficients at any θ² = t2: the series below [`SERIES_LIMIT`], libm above.
+#[inline]
+fn coefficients(t2: f64) -> (f64, f64, f64) {
+    if t2 >= SERIES_LIMIT {
+        return closed_form_coefficients(t2);
+    }
+    rodrigues_coefficients(t2)
+}
+
+/// exp(û) q: Rodrigues applied to a vector, q cos θ + (u × q) sin θ/θ + u (u·q)(1 − cos θ)/θ²
+/// (the arithmetic of `slung_geometry::exp_s2`, with these coefficients).
 #[inline]
 pub(crate) fn exp_s2_small(u: &Vec3, q: &Vec3) -> Vec3 {
-    let t2 = u.norm_squared();
-    if t2 >= SERIES_LIMIT {
-        return cold(|| exp_s2(u, q));
-    }
-    let (a, b, c) = rodrigues_coefficients(t2);
+    let (a, b, c) = coefficients(u.norm_squared());
     q * a + u.cross(q) * b + u * (u.dot(q) * c)
 }
 
-/// exp(x̂) (see `slung_geometry::exp_so3`).
+/// exp(x̂) = I + b x̂ + c x̂², with x̂² = x xᵀ − θ²I and 1 − cθ² = cos θ = a: the entries
+/// a δᵢⱼ + c xᵢxⱼ + b x̂ᵢⱼ directly (≈ 20 operations where the two matrix products of
+/// `slung_geometry::exp_so3` take ≈ 80).
 #[inline]
 pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
-    let t2 = x.norm_squared();
-    if t2 >= SERIES_LIMIT {
-        return cold(|| exp_so3(x));
-    }
-    // Rodrigues, I + b x̂ + c x̂², with x̂² = x xᵀ − θ²I and 1 − cθ² = cos θ = a: the
-    // entries a δᵢⱼ + c xᵢxⱼ + b x̂ᵢⱼ directly (≈ 20 operations where the two matrix
-    // products took ≈ 80).
-    let (a, b, c) = rodrigues_coefficients(t2);
+    let (a, b, c) = coefficients(x.norm_squared());
     let cx = x * c;
     let bx = x * b;
     let (xy, xz, yz) = (cx.x * x.y, cx.x * x.z, cx.y * x.z);
@@ -111,6 +117,7 @@ pub(crate) fn exp_so3_small(x: &Vec3) -> Mat3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use slung_geometry::{exp_s2, exp_so3};
 
     fn vectors() -> impl Iterator<Item = (Vec3, Vec3)> {
         (0..400).map(|k| {

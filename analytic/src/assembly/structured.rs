@@ -34,17 +34,39 @@ use slung_plant::AssemblyState;
 use super::prepared::{Flat, Prepared};
 use crate::chain_joint_force::{ChainEnd, JointForceSolver};
 
+/// The model's constants of tension row k of a cable (rod k + 1, from point k to point
+/// k + 1), kept together so that a cable's rows are one slice (one bounds check, not one
+/// per array).
+#[derive(Clone, Copy, Debug, Default)]
+struct RowConstants {
+    /// The diagonal −(1/m_above + 1/m_below) before elimination (the attachment's mass
+    /// not counted: its acceleration is kinematic).
+    diag0: f64,
+    /// 1/m of the point above (the vehicle for k = 0) and below (0 for the last rod,
+    /// whose lower point is the attachment).
+    inv_above: f64,
+    inv_below: f64,
+    /// l and 1/l of the rod.
+    length: f64,
+    inv_length: f64,
+}
+
+/// Row k of a cable's tension system after the Thomas elimination.
+#[derive(Clone, Copy, Debug, Default)]
+struct EliminatedRow {
+    /// 1/d of the eliminated diagonal.
+    inv_diag: f64,
+    /// The super-diagonal (= the next row's sub-diagonal: the matrix is symmetric).
+    sup: f64,
+    /// The eliminated right-hand side, then the tension, N.
+    u: f64,
+}
+
 /// Scratch of the structured solve, flat over all links (allocated once).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Structured {
-    /// 1/d of the Thomas-eliminated diagonal of each cable's tension matrix.
-    inv_diag: Vec<f64>,
-    /// Super-diagonal (= sub-diagonal: the matrix is symmetric).
-    sup: Vec<f64>,
-    /// The diagonal −(1/m_above + 1/m_below) of each row before elimination (constant).
-    diag0: Vec<f64>,
-    /// The eliminated right-hand side rᵢ, then the tensions Tᵢ, N.
-    u: Vec<f64>,
+    rows: Vec<RowConstants>,
+    eliminated: Vec<EliminatedRow>,
     /// Per vehicle: Ω₀×(Ω₀×ρᵢ), the centripetal part of äᵢ in the body frame (the
     /// payload system and the back-substitution both need it).
     centripetal: Vec<Vec3>,
@@ -63,20 +85,22 @@ impl Structured {
     pub fn new(p: &Prepared) -> Self {
         let n = p.link_count();
         Self {
-            inv_diag: vec![0.0; n],
-            sup: vec![0.0; n],
-            diag0: p
-                .inv_mass_above
-                .iter()
-                .enumerate()
-                .map(|(g, inv)| {
+            rows: (0..n)
+                .map(|g| {
                     // The point below link g is the one above link g + 1, except at the
                     // attachment (its acceleration is kinematic).
                     let last = p.offsets.contains(&(g + 1));
-                    -(inv + if last { 0.0 } else { p.inv_mass_above[g + 1] })
+                    let inv_below = if last { 0.0 } else { p.inv_mass_above[g + 1] };
+                    RowConstants {
+                        diag0: -(p.inv_mass_above[g] + inv_below),
+                        inv_above: p.inv_mass_above[g],
+                        inv_below,
+                        length: p.length[g],
+                        inv_length: p.inv_length[g],
+                    }
                 })
                 .collect(),
-            u: vec![0.0; n],
+            eliminated: vec![EliminatedRow::default(); n],
             centripetal: vec![Vec3::zeros(); p.model.carriers.len()],
             rigid_mass: p.model.payload.mass + p.model.carriers.iter().map(last_mass).sum::<f64>(),
             rigid_moment: p
@@ -174,12 +198,8 @@ impl Structured {
                 continue;
             }
             let links = &links[..n];
-            let inv_above = &p.inv_mass_above[off..off + n];
-            let length = &p.length[off..off + n];
-            let diag0 = &self.diag0[off..off + n];
-            let inv_diag = &mut self.inv_diag[off..off + n];
-            let sup = &mut self.sup[off..off + n];
-            let u = &mut self.u[off..off + n];
+            let rows = &self.rows[off..off + n];
+            let eliminated = &mut self.eliminated[off..off + n];
             // Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the
             // attachment, whose acceleration is not an unknown of this system). The
             // diagonal −(1/m_above + 1/m_below) is the model's (`diag0`); the
@@ -189,31 +209,35 @@ impl Structured {
             // entry is ever needed, and the back-substitution waits for q·äᵢ (below).
             let (mut sup_above, mut inv_diag_above, mut u_above) = (0.0, 1.0, 0.0);
             for k in 0..n {
-                let q = links[k].q;
-                let mut r = -length[k] * links[k].omega.cross(&q).norm_squared();
+                let (q, row) = (links[k].q, &rows[k]);
+                let mut r = -row.length * links[k].omega.cross(&q).norm_squared();
                 let s_k = if k + 1 < n {
-                    q.dot(&links[k + 1].q) * inv_above[k + 1]
+                    q.dot(&links[k + 1].q) * row.inv_below
                 } else {
                     // Gravity on the attachment side does not cancel: äᵢ is kinematic.
                     r += q.z * GRAVITY;
                     0.0
                 };
                 if k == 0 {
-                    r += q.dot(&force[i]) * inv_above[0];
+                    r += q.dot(&force[i]) * row.inv_above;
                 }
                 // d_k = d_k⁰ − s_k−1²/d_k−1 and r_k − (s_k−1/d_k−1) r_k−1, with 1/d kept
                 // (one division a row, none on the back-substitution's chain, as in
                 // chain_tension.rs).
-                let d = diag0[k] - sup_above * sup_above * inv_diag_above;
+                let d = row.diag0 - sup_above * sup_above * inv_diag_above;
                 let r = r - sup_above * inv_diag_above * u_above;
                 let inv_d = 1.0 / d;
-                (inv_diag[k], sup[k], u[k]) = (inv_d, s_k, r);
+                eliminated[k] = EliminatedRow {
+                    inv_diag: inv_d,
+                    sup: s_k,
+                    u: r,
+                };
                 (sup_above, inv_diag_above, u_above) = (s_k, inv_d, r);
             }
             // Last row: u_n = (A⁻¹rᵢ)_n = r̃_n/d_n and w_n = (A⁻¹e_n)_n = 1/d_n (r̃_n stays
             // for the back-substitution).
-            let w_last = inv_diag[n - 1];
-            let u_last = u[n - 1] * w_last;
+            let w_last = eliminated[n - 1].inv_diag;
+            let u_last = eliminated[n - 1].u * w_last;
             // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
             // effective mass κᵢ along the last link (κᵢ = −w_n > 0) plus a force. In the
             // body frame, with äᵢ = a − ρ̂ᵢΩ̇₀ + Ω₀×(Ω₀×ρᵢ), its wrench about x₀ is
@@ -267,27 +291,26 @@ impl Structured {
             // one Thomas back-substitution of the eliminated rows gives them, in place.
             let links = &links[..n];
             let s = links[n - 1].q.dot(&att);
-            let inv_diag = &self.inv_diag[off..off + n];
-            let sup = &self.sup[off..off + n];
-            let tension = &mut self.u[off..off + n];
-            let mut below = (tension[n - 1] - s) * inv_diag[n - 1];
-            tension[n - 1] = below;
-            for k in (0..n - 1).rev() {
-                below = (tension[k] - sup[k] * below) * inv_diag[k];
-                tension[k] = below;
+            let rows = &self.rows[off..off + n];
+            let eliminated = &mut self.eliminated[off..off + n];
+            let last = &mut eliminated[n - 1];
+            let mut below = (last.u - s) * last.inv_diag;
+            last.u = below;
+            for e in eliminated[..n - 1].iter_mut().rev() {
+                below = (e.u - e.sup * below) * e.inv_diag;
+                e.u = below;
             }
-            let inv_above = &p.inv_mass_above[off..off + n];
-            let inv_length = &p.inv_length[off..off + n];
             let omega_dot = &mut out.link_omega_dot[off..off + n];
-            let mut above = ge3 + (force[i] + links[0].q * tension[0]) * inv_above[0];
+            let tension = |k: usize| eliminated[k].u;
+            let mut above = ge3 + (force[i] + links[0].q * tension(0)) * rows[0].inv_above;
             for k in 0..n {
-                let q = links[k].q;
+                let (q, row) = (links[k].q, &rows[k]);
                 let below = if k + 1 < n {
-                    ge3 + (links[k + 1].q * tension[k + 1] - q * tension[k]) * inv_above[k + 1]
+                    ge3 + (links[k + 1].q * tension(k + 1) - q * tension(k)) * row.inv_below
                 } else {
                     att
                 };
-                omega_dot[k] = q.cross(&(below - above)) * inv_length[k];
+                omega_dot[k] = q.cross(&(below - above)) * row.inv_length;
                 above = below;
             }
         }
