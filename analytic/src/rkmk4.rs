@@ -8,7 +8,7 @@
 //! u̇ = dexp⁻¹_u(ξ(exp(u)·y⁰)) from u = 0, and the classical RK4 tableau c = (0, ½, ½, 1)
 //! is applied to that equation in the form of Munthe-Kaas with only the commutators its
 //! order conditions need (Iserles, Munthe-Kaas, Nørsett & Zanna, *Lie-group methods*,
-//! Acta Numerica 2000, §5; docs/derivation-ch3.md §6), with kᵢ = h ξᵢ the raw stage rates:
+//! Acta Numerica 9, 2000; docs/derivation-ch3.md §6), with kᵢ = h ξᵢ the raw stage rates:
 //!
 //!   u₂ = ½k₁,  u₃ = ½k₂ − ⅛[k₁, k₂],  u₄ = k₃,
 //!   u  = ⅙(k₁ + 2k₂ + 2k₃ + k₄) − 1⁄12 [k₁, k₄],
