@@ -41,7 +41,7 @@ const SHORT_SERIES_LIMIT: f64 = 1e-4;
 /// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 < SERIES_LIMIT, Horner form (the
 /// coefficients are folded at compile time, so no division is left).
 #[inline]
-fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
+fn series_coefficients(t2: f64) -> (f64, f64, f64) {
     if t2 < SHORT_SERIES_LIMIT {
         let a = 1.0 + t2 * (-1.0 / 2.0 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0)));
         let b = 1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0)));
@@ -63,16 +63,14 @@ fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
     (a, b, c)
 }
 
-/// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 ≥ SERIES_LIMIT by libm, as
-/// `slung_geometry::exp_s2` computes them there: out of line, since a stage's angle is
-/// almost never large. Only θ² crosses the call, so that the inlined hot path keeps its
-/// vectors in registers (a closure over u and q had u stored to the stack and the result
-/// passed through it on every call: ≈ 10 instructions a move).
+/// `slung_geometry::rodrigues_coefficients` for θ² = t2 ≥ SERIES_LIMIT (libm), out of
+/// line, since a stage's angle is almost never large. Only θ² crosses the call, so that the
+/// inlined hot path keeps its vectors in registers (a closure over u and q had u stored to
+/// the stack and the result passed through it on every call: ≈ 10 instructions a move).
 #[cold]
 #[inline(never)]
 fn closed_form_coefficients(t2: f64) -> (f64, f64, f64) {
-    let t = t2.sqrt();
-    (t.cos(), t.sin() / t, (1.0 - t.cos()) / t2)
+    slung_geometry::rodrigues_coefficients(t2)
 }
 
 /// The coefficients at any θ² = t2: the series below [`SERIES_LIMIT`], libm above.
@@ -81,7 +79,7 @@ fn coefficients(t2: f64) -> (f64, f64, f64) {
     if t2 >= SERIES_LIMIT {
         return closed_form_coefficients(t2);
     }
-    rodrigues_coefficients(t2)
+    series_coefficients(t2)
 }
 
 /// exp(û) q: Rodrigues applied to a vector, q cos θ + (u × q) sin θ/θ + u (u·q)(1 − cos θ)/θ²

@@ -16,7 +16,7 @@ pub use attitude_error::{AttitudeError, ErrorWeight};
 pub use hat::{hat, vee};
 pub use link_error::{link_errors, LinkErrors};
 pub use manifold_drift::ManifoldDrift;
-pub use so3::{dexp_inv, exp_so3, log_so3, orthogonality_error};
+pub use so3::{dexp_inv, exp_so3, log_so3, orthogonality_error, rodrigues_coefficients};
 pub use sphere::{exp_s2, project_tangent, unit_norm_error};
 
 /// Vectors and matrices used throughout slung.

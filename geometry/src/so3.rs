@@ -3,20 +3,28 @@
 
 use crate::{hat, vee, Mat3, Vec3};
 
-/// exp(x̂) by Rodrigues' formula: I + (sin θ/θ) x̂ + ((1 − cos θ)/θ²) x̂², θ = ‖x‖.
-/// Uses Taylor series below θ = 1e-4 so the coefficients keep full relative precision.
+/// Rodrigues' coefficients (cos θ, sin θ/θ, (1 − cos θ)/θ²) at θ² = `t2`, by libm, and
+/// by their Taylor series below θ = 1e-4 so that they keep full relative precision. The
+/// one place they are written: `exp_so3`, `exp_s2` and the analytic plants' series maps
+/// (above their series range) take them from here.
 #[inline]
-pub fn exp_so3(x: &Vec3) -> Mat3 {
-    let t2 = x.norm_squared();
-    let (a, b) = if t2 < 1e-8 {
+pub fn rodrigues_coefficients(t2: f64) -> (f64, f64, f64) {
+    if t2 < 1e-8 {
         (
+            1.0 - t2 / 2.0 + t2 * t2 / 24.0,
             1.0 - t2 / 6.0 + t2 * t2 / 120.0,
             0.5 - t2 / 24.0 + t2 * t2 / 720.0,
         )
     } else {
         let t = t2.sqrt();
-        (t.sin() / t, (1.0 - t.cos()) / t2)
-    };
+        (t.cos(), t.sin() / t, (1.0 - t.cos()) / t2)
+    }
+}
+
+/// exp(x̂) by Rodrigues' formula: I + (sin θ/θ) x̂ + ((1 − cos θ)/θ²) x̂², θ = ‖x‖.
+#[inline]
+pub fn exp_so3(x: &Vec3) -> Mat3 {
+    let (_, a, b) = rodrigues_coefficients(x.norm_squared());
     let h = hat(x);
     Mat3::identity() + h * a + h * h * b
 }

@@ -13,17 +13,7 @@ pub fn project_tangent(q: &Vec3, v: &Vec3) -> Vec3 {
 #[inline]
 pub fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3 {
     // Rodrigues applied to a vector: q cos θ + (u × q) sin θ/θ + u (u·q)(1 − cos θ)/θ².
-    let t2 = u.norm_squared();
-    let (a, b, c) = if t2 < 1e-8 {
-        (
-            1.0 - t2 / 2.0 + t2 * t2 / 24.0,
-            1.0 - t2 / 6.0 + t2 * t2 / 120.0,
-            0.5 - t2 / 24.0 + t2 * t2 / 720.0,
-        )
-    } else {
-        let t = t2.sqrt();
-        (t.cos(), t.sin() / t, (1.0 - t.cos()) / t2)
-    };
+    let (a, b, c) = crate::rodrigues_coefficients(u.norm_squared());
     q * a + u.cross(q) * b + u * (u.dot(q) * c)
 }
 
