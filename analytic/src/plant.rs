@@ -8,7 +8,9 @@ use slung_models::{System, VehicleModel};
 use slung_plant::{Disturbance, Input, Plant, PlantError, Regressor, State, SystemState};
 
 use crate::lie_rk4::stepper;
-use crate::manifold_plant::{check_substeps, ManifoldPlant, PlantState, INITIAL_STATE_TOLERANCE};
+use crate::manifold_plant::{
+    check_substeps, ManifoldPlant, PlantState, Screen, INITIAL_STATE_TOLERANCE,
+};
 use crate::{mechanical_energy, VectorField};
 
 /// How the coupled translational equations are solved at each evaluation.
@@ -169,6 +171,18 @@ impl PlantState for State {
             drift.direction(&l.q);
         }
         drift.value()
+    }
+
+    fn screen(&self, screen: &mut Screen) {
+        let b = &self.body;
+        screen.vector(&b.x);
+        screen.vector(&b.v);
+        screen.vector(&b.omega);
+        screen.rotation(&b.r);
+        for l in &self.links {
+            screen.vector(&l.omega);
+            screen.direction(&l.q);
+        }
     }
 
     fn plant_error(never: Infallible) -> PlantError {

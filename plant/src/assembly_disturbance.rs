@@ -12,7 +12,9 @@ pub struct AssemblyDisturbance {
 }
 
 impl AssemblyDisturbance {
-    /// Δ_xi of vehicle i.
+    /// Δ_xi of vehicle i. (`#[inline]`: the analytic plant reads it four times a step
+    /// per vehicle, across the crate boundary; a call was ≈ 30 instructions of the ≈ 40.)
+    #[inline]
     pub fn force(&self, i: usize) -> Vec3 {
         self.vehicle_force
             .get(i)
@@ -21,6 +23,7 @@ impl AssemblyDisturbance {
     }
 
     /// Δ_Ri of vehicle i.
+    #[inline]
     pub fn moment(&self, i: usize) -> Vec3 {
         self.vehicle_moment
             .get(i)

@@ -7,7 +7,9 @@ use slung_plant::{AssemblyDisturbance, AssemblyState, Input, Plant, PlantError, 
 use super::accelerations::{AssemblyField, AssemblySolver};
 use super::energy::assembly_mechanical_energy;
 use super::lie_rk4::assembly_stepper;
-use crate::manifold_plant::{check_substeps, ManifoldPlant, PlantState, INITIAL_STATE_TOLERANCE};
+use crate::manifold_plant::{
+    check_substeps, ManifoldPlant, PlantState, Screen, INITIAL_STATE_TOLERANCE,
+};
 
 /// Options of the analytic assembly plant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -116,6 +118,22 @@ impl PlantState for AssemblyState {
             }
         }
         drift.value()
+    }
+
+    fn screen(&self, screen: &mut Screen) {
+        let p = &self.payload;
+        screen.vector(&p.x);
+        screen.vector(&p.v);
+        screen.vector(&p.omega);
+        screen.rotation(&p.r);
+        for c in &self.carriers {
+            screen.vector(&c.omega);
+            screen.rotation(&c.r);
+            for l in &c.links {
+                screen.vector(&l.omega);
+                screen.direction(&l.q);
+            }
+        }
     }
 
     fn plant_error(e: PlantError) -> PlantError {

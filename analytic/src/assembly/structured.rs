@@ -301,12 +301,16 @@ impl Structured {
                 e.u = below;
             }
             let omega_dot = &mut out.link_omega_dot[off..off + n];
-            let tension = |k: usize| eliminated[k].u;
-            let mut above = ge3 + (force[i] + links[0].q * tension(0)) * rows[0].inv_above;
+            // Rod k's pull T_k q_k, carried from the point above it to the point below.
+            let mut pull = links[0].q * eliminated[0].u;
+            let mut above = ge3 + (force[i] + pull) * rows[0].inv_above;
             for k in 0..n {
                 let (q, row) = (links[k].q, &rows[k]);
                 let below = if k + 1 < n {
-                    ge3 + (links[k + 1].q * tension(k + 1) - q * tension(k)) * row.inv_below
+                    let pull_below = links[k + 1].q * eliminated[k + 1].u;
+                    let b = ge3 + (pull_below - pull) * row.inv_below;
+                    pull = pull_below;
+                    b
                 } else {
                     att
                 };
