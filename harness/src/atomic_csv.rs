@@ -15,7 +15,7 @@
 //! the text and 2.2–2.3× fewer bytes (docs/performance.md).
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::Arc;
@@ -27,6 +27,7 @@ use parquet::file::properties::{EnabledStatistics, WriterProperties};
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::types::Type;
 
+use crate::writeback::{ParquetSink, WrittenFile};
 use crate::HarnessError;
 
 /// The most bytes one value takes in a row, its separator included: the longest
@@ -137,6 +138,7 @@ impl AtomicCsv {
             });
         }
         let width = columns.len();
+        let file = WrittenFile::new(file, header.len() as u64);
         Self::start(path, width, tmp, failed, move |incoming, recycle| {
             write_blocks(file, width, incoming, recycle)
         })
@@ -178,8 +180,9 @@ impl AtomicCsv {
             what: "cannot create the file",
             source,
         })?;
-        // Buffered: the crate writes each page and each page header by itself.
-        let file = BufWriter::with_capacity(1 << 20, file);
+        // Gathered into pieces of a MiB: the crate writes each page and each page header
+        // by itself and flushes after every column chunk.
+        let file = ParquetSink::new(file);
         let writer = match SerializedFileWriter::new(file, Arc::new(schema), Arc::new(props)) {
             Ok(w) => w,
             Err(e) => {
@@ -367,24 +370,6 @@ impl Drop for AtomicCsv {
     }
 }
 
-/// Asks the kernel to start writing what `file` holds to disk now, without waiting, so
-/// that the run's final fsync finds little left to do: it took 9-11 ms of a 16 ms run
-/// for the 3.1 MB trace of a row every step (docs/performance.md). An error here would
-/// show again at that fsync, which reports it; elsewhere than Linux, nothing.
-fn start_writeback(file: &File) {
-    #[cfg(target_os = "linux")]
-    {
-        use std::os::fd::AsRawFd;
-        // SAFETY: sync_file_range(2) on a file descriptor this function borrows; it
-        // reads and writes no memory of ours.
-        unsafe {
-            libc::sync_file_range(file.as_raw_fd(), 0, 0, libc::SYNC_FILE_RANGE_WRITE);
-        }
-    }
-    #[cfg(not(target_os = "linux"))]
-    let _ = file;
-}
-
 /// The values of a block of rows `width` wide: whole rows, at least one.
 fn block_values(width: usize) -> usize {
     let width = width.max(1);
@@ -396,7 +381,7 @@ fn block_values(width: usize) -> usize {
 /// channel. Stops at the first error, which the run sees at its next hand-over or at the
 /// end.
 fn write_blocks(
-    mut file: File,
+    mut file: WrittenFile,
     width: usize,
     incoming: Receiver<Vec<f64>>,
     recycle: SyncSender<Vec<f64>>,
@@ -419,11 +404,10 @@ fn write_blocks(
             }
         }
         file.write_all(&text)?;
-        start_writeback(&file);
         block.clear();
         let _ = recycle.try_send(block);
     }
-    file.sync_all()
+    file.sync()
 }
 
 /// The Parquet writer thread: gathers the blocks' rows into columns, writes a row group
@@ -431,7 +415,7 @@ fn write_blocks(
 /// run dropped unfinished closes the channel too, so its rows so far make a complete
 /// file.
 fn write_parquet_blocks(
-    mut writer: SerializedFileWriter<BufWriter<File>>,
+    mut writer: SerializedFileWriter<ParquetSink>,
     width: usize,
     incoming: Receiver<Vec<f64>>,
     recycle: SyncSender<Vec<f64>>,
@@ -447,8 +431,6 @@ fn write_parquet_blocks(
             rows += 1;
             if rows == group_rows {
                 write_group(&mut writer, &mut columns).map_err(io_error)?;
-                writer.inner_mut().flush()?;
-                start_writeback(writer.inner_mut().get_ref());
                 rows = 0;
             }
         }
@@ -458,9 +440,7 @@ fn write_parquet_blocks(
     if rows > 0 {
         write_group(&mut writer, &mut columns).map_err(io_error)?;
     }
-    let file = writer.into_inner().map_err(io_error)?;
-    let file = file.into_inner().map_err(|e| e.into_error())?;
-    file.sync_all()
+    writer.into_inner().map_err(io_error)?.finish()
 }
 
 /// The I/O error under a Parquet error when there is one (a full disk: "No space left on
@@ -480,7 +460,7 @@ fn io_error(e: parquet::errors::ParquetError) -> std::io::Error {
 
 /// Writes `columns` as one row group and empties them.
 fn write_group(
-    writer: &mut SerializedFileWriter<BufWriter<File>>,
+    writer: &mut SerializedFileWriter<ParquetSink>,
     columns: &mut [Vec<f64>],
 ) -> Result<(), parquet::errors::ParquetError> {
     let mut group = writer.next_row_group()?;

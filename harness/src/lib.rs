@@ -24,6 +24,7 @@ pub mod sweep;
 pub mod trace;
 pub mod trace_diff;
 pub mod trace_read;
+mod writeback;
 
 pub use error::HarnessError;
 pub use scenario::{load as load_scenario, Scenario};

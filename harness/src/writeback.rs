@@ -1,0 +1,150 @@
+//! How a table's bytes reach its file (`atomic_csv.rs`'s writer threads): in large
+//! writes, with the kernel asked to start writing each MiB to disk as soon as it is
+//! written, so that the final fsync finds little left and the writer makes few system
+//! calls (docs/performance.md, "End to end").
+//!
+//! Why the pieces are large: `sync_file_range` costs ≈ 30 µs a call on this machine's
+//! virtual disk whatever the range, and the writer called it after every block of
+//! 4,096 values (1,161 calls, 39 ms of the writer's time, for the Ch. 4 box with a row
+//! every step); and the Parquet crate flushes its sink after every column chunk, which
+//! through a `BufWriter` was a `write` of ≈ 3 kB for each of the box's 347 columns in
+//! every row group (8,817 calls a run).
+
+use std::fs::File;
+use std::io::Write;
+
+/// Bytes written between two requests to start writing them to disk, and the size of
+/// the Parquet sink's pieces.
+const WRITEBACK_BYTES: usize = 1 << 20;
+
+/// A file written front to back, with the range written since the last request to start
+/// its writeback.
+pub(crate) struct WrittenFile {
+    file: File,
+    written: u64,
+    requested: u64,
+}
+
+impl WrittenFile {
+    /// `file`, of which the first `written` bytes are already written (a CSV header).
+    pub fn new(file: File, written: u64) -> Self {
+        Self {
+            file,
+            written,
+            requested: 0,
+        }
+    }
+
+    /// Appends `bytes`; once a MiB has gathered since the last request, asks the kernel
+    /// to start writing that range to disk (without waiting for it).
+    pub fn write_all(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        self.file.write_all(bytes)?;
+        self.written += bytes.len() as u64;
+        if self.written - self.requested >= WRITEBACK_BYTES as u64 {
+            start_writeback(&self.file, self.requested, self.written - self.requested);
+            self.requested = self.written;
+        }
+        Ok(())
+    }
+
+    /// Waits until everything written is on disk (fsync); errors of the writeback
+    /// started earlier surface here.
+    pub fn sync(self) -> std::io::Result<()> {
+        self.file.sync_all()
+    }
+}
+
+/// Asks the kernel to start writing `len` bytes of `file` from `offset` to disk now,
+/// without waiting; an error here would show again at the final fsync, which reports
+/// it; elsewhere than Linux, nothing.
+fn start_writeback(file: &File, offset: u64, len: u64) {
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::fd::AsRawFd;
+        let (offset, len) = (offset as libc::off64_t, len as libc::off64_t);
+        // SAFETY: sync_file_range(2) on a file descriptor this function borrows; it
+        // reads and writes no memory of ours.
+        unsafe {
+            libc::sync_file_range(file.as_raw_fd(), offset, len, libc::SYNC_FILE_RANGE_WRITE);
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = (file, offset, len);
+}
+
+/// What the Parquet writer writes into: its bytes gathered and written to the file in
+/// pieces of a MiB. Its `flush` does nothing, since the crate flushes after every column
+/// chunk; [`finish`](Self::finish) writes the rest and syncs the file.
+pub(crate) struct ParquetSink {
+    file: WrittenFile,
+    pending: Vec<u8>,
+}
+
+impl ParquetSink {
+    pub fn new(file: File) -> Self {
+        Self {
+            file: WrittenFile::new(file, 0),
+            pending: Vec::with_capacity(WRITEBACK_BYTES),
+        }
+    }
+
+    /// Writes what is pending and syncs the file.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        self.file.write_all(&self.pending)?;
+        self.file.sync()
+    }
+}
+
+impl Write for ParquetSink {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        self.pending.extend_from_slice(bytes);
+        if self.pending.len() >= WRITEBACK_BYTES {
+            self.file.write_all(&self.pending)?;
+            self.pending.clear();
+        }
+        Ok(bytes.len())
+    }
+
+    /// Nothing: the bytes go out a MiB at a time, and the rest at `finish`.
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_byte_reaches_the_file_in_order() {
+        let dir = std::env::temp_dir().join(format!("slung-writeback-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("sink.bin");
+        let mut sink = ParquetSink::new(File::create(&path).unwrap());
+        let mut expected = Vec::new();
+        // Pieces of many sizes, across several MiB boundaries.
+        for k in 0..4000usize {
+            let piece: Vec<u8> = (0..(k * 37) % 3001).map(|i| (i * 31 + k) as u8).collect();
+            sink.write_all(&piece).unwrap();
+            sink.flush().unwrap();
+            expected.extend_from_slice(&piece);
+        }
+        assert!(expected.len() > 3 * WRITEBACK_BYTES);
+        sink.finish().unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), expected);
+
+        let path = dir.join("written.bin");
+        let mut file = File::create(&path).unwrap();
+        file.write_all(b"head\n").unwrap();
+        let mut written = WrittenFile::new(file, 5);
+        let block = vec![b'7'; 300_001];
+        for _ in 0..10 {
+            written.write_all(&block).unwrap();
+        }
+        written.sync().unwrap();
+        let back = std::fs::read(&path).unwrap();
+        assert_eq!(back.len(), 5 + 10 * 300_001);
+        assert!(back.starts_with(b"head\n") && back[5..].iter().all(|&b| b == b'7'));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
