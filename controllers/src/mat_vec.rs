@@ -8,10 +8,11 @@
 //! controller's ≈ 11.4k multiply-adds a step cost it ≈ 37k of its 61k instructions
 //! (callgrind, the box). Here four columns are added per pass over y, each element kept
 //! in a register across them, and the loop over the rows is left to the compiler to
-//! vectorise; the per-element order of the additions is nalgebra's. A matrix of 3, 6, 9
-//! or 12 rows (the gains: three per vehicle) keeps all of y in registers across every
-//! column instead: 1.0 instruction a multiply-add where the passes over y took 3.2–3.5
-//! on the box's 12 × 46 gains (callgrind); the 46-row products take 1.8.
+//! vectorise; the per-element order of the additions is nalgebra's. A matrix of at most
+//! 16 rows (the gains: three per vehicle; every product of the Ch. 3 controller, 13 rows
+//! for five links) keeps all of y in registers across every column instead: 1.0
+//! instruction a multiply-add where the passes over y took 3.2–3.5 on the box's 12 × 46
+//! gains (callgrind); the 46-row products take 1.8.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -22,14 +23,18 @@ pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
     if m == 0 || n == 0 {
         return DVector::zeros(n);
     }
-    // The gains have three rows per vehicle: at these sizes all of y stays in registers.
-    match n {
-        3 => return few_rows::<3>(a, x),
-        6 => return few_rows::<6>(a, x),
-        9 => return few_rows::<9>(a, x),
-        12 => return few_rows::<12>(a, x),
-        _ => {}
+    // Up to 16 rows all of y stays in registers (eight of SSE2's sixteen): the gains
+    // (three rows per vehicle) and every product of the Ch. 3 controller, whose model
+    // has 3 + 2n coordinates (13 for five links).
+    macro_rules! up_to_16_rows {
+        ($($n:literal)*) => {
+            match n {
+                $($n => return few_rows::<$n>(a, x),)*
+                _ => {}
+            }
+        };
     }
+    up_to_16_rows!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
     let mut y = DVector::<f64>::zeros(n);
     let (first, rest) = a.as_slice().split_at(n);
     let (x0, x_rest) = x.as_slice().split_at(1);
@@ -111,12 +116,13 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
 
-        /// nalgebra's product, to the bit, on every shape up to 13 × 13 (all remainders of
-        /// the four-column passes), with entries spanning 18 orders of magnitude, exact
+        /// nalgebra's product, to the bit, on every shape up to 20 × 22 (every row count
+        /// held in registers, up to 16, and past it all remainders of the four-column
+        /// passes), with entries spanning 18 orders of magnitude, exact
         /// zeros of both signs, and the occasional infinity or NaN.
         #[test]
         fn equals_nalgebras_product_to_the_bit(
-            (n, m, a, x) in (0usize..=13, 0usize..=22).prop_flat_map(|(n, m)| {
+            (n, m, a, x) in (0usize..=20, 0usize..=22).prop_flat_map(|(n, m)| {
                 let entry = prop_oneof![
                     8 => (-1.0f64..1.0, -9i32..9).prop_map(|(v, e)| v * 10f64.powi(e)),
                     1 => Just(0.0),
