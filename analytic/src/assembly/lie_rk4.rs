@@ -95,22 +95,31 @@ impl LieGroupState for AssemblyState {
         std::mem::swap(&mut tree.link_omega_dot, &mut flat.link_omega_dot);
         let prepared = &field.prepared;
         let mut power = 0.0;
-        for (i, c) in state.carriers.iter().enumerate() {
+        let mut first = 0;
+        for (i, (c, carrier)) in state
+            .carriers
+            .iter()
+            .zip(&prepared.model.carriers)
+            .enumerate()
+        {
             out.vehicle_r_generator[i] = c.omega;
             out.vehicle_omega_dot[i] = flat.vehicle_angular_acceleration[i];
-            let (first, last) = (prepared.offsets[i], prepared.offsets[i + 1]);
             // ẋᵢ = v₀ + R₀(Ω₀ × ρᵢ) − Σⱼ l_ij q̇_ij (eq. `xi`), for the power of Fᵢ. The
-            // generator of each link is its ω as the state holds it (see `Rates`).
-            let mut v = p.v + p.r * p.omega.cross(&prepared.model.carriers[i].attachment);
-            for ((l, g), length) in c
-                .links
-                .iter()
-                .zip(&mut tree.q_generator[first..last])
-                .zip(&prepared.length[first..last])
-            {
-                *g = l.omega;
-                v -= l.omega.cross(&l.q) * *length;
+            // generator of each link is its ω as the state holds it (see `Rates`). Index
+            // loops over slices of one length, which the compiler checks once.
+            let mut v = p.v + p.r * p.omega.cross(&carrier.attachment);
+            let n = c.links.len();
+            let (links, generators, lengths) = (
+                &c.links[..n],
+                &mut tree.q_generator[first..first + n],
+                &prepared.length[first..first + n],
+            );
+            for k in 0..n {
+                let l = &links[k];
+                generators[k] = l.omega;
+                v -= l.omega.cross(&l.q) * lengths[k];
             }
+            first += n;
             // Fᵢ = −fᵢRᵢe₃ + Δ_xi, as the solve applied it.
             power += field.force[i].dot(&v) + field.moment[i].dot(&c.omega);
         }

@@ -143,6 +143,16 @@ impl Structured {
         out: &mut Flat,
     ) -> bool {
         let ge3 = Vec3::new(0.0, 0.0, GRAVITY);
+        // Every per-vehicle slice cut to the vehicle count once, so that indexing them by
+        // a vehicle's number needs no further bounds check.
+        let vehicles = p.model.carriers.len();
+        let (offsets, carriers, force) = (
+            &p.offsets[..=vehicles],
+            &state.carriers[..vehicles],
+            &force[..vehicles],
+        );
+        let inertial = &mut self.inertial[..vehicles];
+        let centripetal_of = &mut self.centripetal[..vehicles];
         let pay = &state.payload;
         let r0 = pay.r;
         let w0 = pay.omega;
@@ -167,13 +177,13 @@ impl Structured {
         let mut rhs = Vector6::<f64>::zeros();
 
         for (i, carrier) in p.model.carriers.iter().enumerate() {
-            let off = p.offsets[i];
+            let off = offsets[i];
             let n = carrier.cable.len();
-            let links = &state.carriers[i].links;
+            let links = &carriers[i].links;
             let rho = carrier.attachment;
             let centripetal = w0.cross(&w0.cross(&rho));
-            self.centripetal[i] = centripetal;
-            if let Some(joints) = &mut self.inertial[i] {
+            centripetal_of[i] = centripetal;
+            if let Some(joints) = &mut inertial[i] {
                 // A cable with link inertia: f = σ − M äᵢ (chain_joint_force.rs), in the body
                 // frame with äᵢ = Z[a; Ω̇₀] + Ω₀×(Ω₀×ρᵢ), Z = [I −ρ̂ᵢ]: the wrench
                 // Zᵀ(σ − M äᵢ) adds ZᵀMZ to the left and Zᵀ(σ − M Ω₀×(Ω₀×ρᵢ)) to the right.
@@ -277,12 +287,12 @@ impl Structured {
 
         // Back-substitution: tensions, point accelerations, link angular accelerations.
         for (i, carrier) in p.model.carriers.iter().enumerate() {
-            let off = p.offsets[i];
+            let off = offsets[i];
             let n = carrier.cable.len();
-            let links = &state.carriers[i].links;
+            let links = &carriers[i].links;
             let rho = carrier.attachment;
-            let att = r0 * (a_body - rho.cross(&w0_dot) + self.centripetal[i]);
-            if let Some(joints) = &mut self.inertial[i] {
+            let att = r0 * (a_body - rho.cross(&w0_dot) + centripetal_of[i]);
+            if let Some(joints) = &mut inertial[i] {
                 joints.accelerations(links, &att, &mut out.link_omega_dot[off..off + n]);
                 continue;
             }
