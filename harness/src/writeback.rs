@@ -1,21 +1,34 @@
 //! How a table's bytes reach its file (`atomic_csv.rs`'s writer threads): in large
-//! writes, with the kernel asked to start writing each MiB to disk as soon as it is
-//! written, so that the final fsync finds little left and the writer makes few system
-//! calls (docs/performance.md, "End to end").
+//! writes, with the kernel asked to start writing the start of the file to disk while the
+//! run goes on (docs/performance.md, "End to end").
 //!
-//! Why the pieces are large: `sync_file_range` costs ≈ 30 µs a call on this machine's
-//! virtual disk whatever the range, and the writer called it after every block of
-//! 4,096 values (1,161 calls, 39 ms of the writer's time, for the Ch. 4 box with a row
-//! every step); and the Parquet crate flushes its sink after every column chunk, which
-//! through a `BufWriter` was a `write` of ≈ 3 kB for each of the box's 347 columns in
-//! every row group (8,817 calls a run).
+//! A request to start writeback (`sync_file_range`) makes the writer submit the pages it
+//! covers, and it can block while the disk's queue is full. Early in a file that buys
+//! time: a small trace's final fsync has less left to wait for (the README's run, 311 kB:
+//! 0.96 ms against 1.34 ms with no request before the fsync, the medians of 12 runs). Later
+//! on, requests as frequent as the blocks hold the writer up: the Ch. 4 box with a row
+//! every step (63 MB of CSV, 29 MB of Parquet) took 0.46–0.56 s and 0.36–0.44 s a run with
+//! a request of the whole file after every block of 4,096 values (until session 14),
+//! 0.40–0.46 s and 0.25–0.34 s with one every MiB (four runs each, alternating; a request
+//! of just the new range every 64 kB was as slow as every block). So the writer asks
+//! every 64 kB for the first MiB and every MiB after, each request covering what was
+//! written since the last.
+//!
+//! The Parquet crate flushes its sink after every column chunk, which through a
+//! `BufWriter` was a `write` of ≈ 3 kB for each of the box's 347 columns in every row
+//! group (8,817 calls a run); [`ParquetSink`] writes a MiB at a time.
 
 use std::fs::File;
 use std::io::Write;
 
-/// Bytes written between two requests to start writing them to disk, and the size of
-/// the Parquet sink's pieces.
-const WRITEBACK_BYTES: usize = 1 << 20;
+/// Written bytes between two writeback requests in the first [`EARLY_BYTES`] of a file,
+/// and after them (see the module's documentation).
+const EARLY_WRITEBACK_BYTES: u64 = 64 << 10;
+const LATE_WRITEBACK_BYTES: u64 = 1 << 20;
+const EARLY_BYTES: u64 = 1 << 20;
+
+/// The size of the pieces the Parquet sink writes.
+const SINK_BYTES: usize = 1 << 20;
 
 /// A file written front to back, with the range written since the last request to start
 /// its writeback.
@@ -35,13 +48,19 @@ impl WrittenFile {
         }
     }
 
-    /// Appends `bytes`; once a MiB has gathered since the last request, asks the kernel
-    /// to start writing that range to disk (without waiting for it).
+    /// Appends `bytes`, then asks the kernel to start writing what was written since the
+    /// last request, if enough was (see the module's documentation).
     pub fn write_all(&mut self, bytes: &[u8]) -> std::io::Result<()> {
         self.file.write_all(bytes)?;
         self.written += bytes.len() as u64;
-        if self.written - self.requested >= WRITEBACK_BYTES as u64 {
-            start_writeback(&self.file, self.requested, self.written - self.requested);
+        let outstanding = self.written - self.requested;
+        let due = if self.requested < EARLY_BYTES {
+            EARLY_WRITEBACK_BYTES
+        } else {
+            LATE_WRITEBACK_BYTES
+        };
+        if outstanding >= due {
+            start_writeback(&self.file, self.requested, outstanding);
             self.requested = self.written;
         }
         Ok(())
@@ -84,7 +103,7 @@ impl ParquetSink {
     pub fn new(file: File) -> Self {
         Self {
             file: WrittenFile::new(file, 0),
-            pending: Vec::with_capacity(WRITEBACK_BYTES),
+            pending: Vec::with_capacity(SINK_BYTES),
         }
     }
 
@@ -98,7 +117,7 @@ impl ParquetSink {
 impl Write for ParquetSink {
     fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
         self.pending.extend_from_slice(bytes);
-        if self.pending.len() >= WRITEBACK_BYTES {
+        if self.pending.len() >= SINK_BYTES {
             self.file.write_all(&self.pending)?;
             self.pending.clear();
         }
@@ -129,7 +148,7 @@ mod tests {
             sink.flush().unwrap();
             expected.extend_from_slice(&piece);
         }
-        assert!(expected.len() > 3 * WRITEBACK_BYTES);
+        assert!(expected.len() > 3 * SINK_BYTES);
         sink.finish().unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), expected);
 
@@ -138,12 +157,12 @@ mod tests {
         file.write_all(b"head\n").unwrap();
         let mut written = WrittenFile::new(file, 5);
         let block = vec![b'7'; 300_001];
-        for _ in 0..10 {
+        for _ in 0..40 {
             written.write_all(&block).unwrap();
         }
         written.sync().unwrap();
         let back = std::fs::read(&path).unwrap();
-        assert_eq!(back.len(), 5 + 10 * 300_001);
+        assert_eq!(back.len(), 5 + 40 * 300_001);
         assert!(back.starts_with(b"head\n") && back[5..].iter().all(|&b| b == b'7'));
         std::fs::remove_dir_all(&dir).unwrap();
     }
