@@ -13,7 +13,7 @@
 
 use slung_geometry::{Mat3, Vec3};
 use slung_models::System;
-use slung_plant::{check_step, Input, PlantError};
+use slung_plant::{check_step, Input, LinkState, PlantError, RigidBodyState};
 
 use crate::rkmk4::{LieGroupState, Rkmk4};
 
@@ -178,6 +178,24 @@ impl Screen {
             + (c2.norm_squared() - 1.0).powi(2);
         let off = c0.dot(&c1).powi(2) + c0.dot(&c2).powi(2) + c1.dot(&c2).powi(2);
         self.within &= diagonal + 2.0 * off <= SCREEN_LIMIT * SCREEN_LIMIT;
+    }
+
+    /// A rigid body taken in: x, v and Ω as vectors, R as a rotation.
+    #[inline]
+    pub fn body(&mut self, b: &RigidBodyState) {
+        self.vector(&b.x);
+        self.vector(&b.v);
+        self.vector(&b.omega);
+        self.rotation(&b.r);
+    }
+
+    /// Links taken in: each ω as a vector, each q as a direction.
+    #[inline]
+    pub fn links(&mut self, links: &[LinkState]) {
+        for l in links {
+            self.vector(&l.omega);
+            self.direction(&l.q);
+        }
     }
 
     /// A unit direction taken in: (1 − L)² ≤ ‖q‖² ≤ (1 + L)².

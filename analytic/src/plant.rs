@@ -174,15 +174,8 @@ impl PlantState for State {
     }
 
     fn screen(&self, screen: &mut Screen) {
-        let b = &self.body;
-        screen.vector(&b.x);
-        screen.vector(&b.v);
-        screen.vector(&b.omega);
-        screen.rotation(&b.r);
-        for l in &self.links {
-            screen.vector(&l.omega);
-            screen.direction(&l.q);
-        }
+        screen.body(&self.body);
+        screen.links(&self.links);
     }
 
     fn plant_error(never: Infallible) -> PlantError {

@@ -121,18 +121,11 @@ impl PlantState for AssemblyState {
     }
 
     fn screen(&self, screen: &mut Screen) {
-        let p = &self.payload;
-        screen.vector(&p.x);
-        screen.vector(&p.v);
-        screen.vector(&p.omega);
-        screen.rotation(&p.r);
+        screen.body(&self.payload);
         for c in &self.carriers {
             screen.vector(&c.omega);
             screen.rotation(&c.r);
-            for l in &c.links {
-                screen.vector(&l.omega);
-                screen.direction(&l.q);
-            }
+            screen.links(&c.links);
         }
     }
 
