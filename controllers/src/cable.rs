@@ -43,7 +43,7 @@ use crate::gain_design::{is_hurwitz, lyapunov, spectral_abscissa, DesignError};
 use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
 use crate::linearization::CableLinearization;
-use crate::mat_vec::mat_vec;
+use crate::mat_vec::{mat_vec, mat_vec3};
 use crate::reference::{FixedHeading, HeadingReference};
 use crate::saturation::{advance_integral, sat};
 use crate::Diagnostics;
@@ -444,7 +444,6 @@ impl ControlLaw for FlexibleCableController {
         }
         let d = self.lin.dim();
         let e3 = Vec3::z();
-        let to3 = |v: DVector<f64>| Vec3::new(v[0], v[1], v[2]);
         let body = &measured.body;
         let z = self.lin.coordinates(measured, &self.x_d);
         let xb = z.rows(0, d).clone_owned();
@@ -465,13 +464,13 @@ impl ControlLaw for FlexibleCableController {
             None => (DVector::zeros(d), DVector::zeros(d)),
         };
         let kz_sat = |v: &DVector<f64>| match int_term {
-            Some(i) => to3(mat_vec(&i.k_z, v)),
+            Some(i) => mat_vec3(&i.k_z, v),
             None => Vec3::zeros(),
         };
         let delta_hat = kz_sat(&sat_e);
 
-        let a0 = -to3(mat_vec(&self.gains.kx, &xb))
-            - to3(mat_vec(&self.gains.kxdot, &xb_dot))
+        let a0 = -mat_vec3(&self.gains.kx, &xb)
+            - mat_vec3(&self.gains.kxdot, &xb_dot)
             - delta_hat
             - e3 * weight;
         let b3: Vec3 = body.r.column(2).into();
@@ -505,8 +504,8 @@ impl ControlLaw for FlexibleCableController {
         let du = -b3 * f + e3 * weight + delta_pred;
         let xb_ddot = mat_vec(&self.lin.m_inv, &(force(du) - mat_vec(&self.lin.g, &xb)));
         let sat_dot = e_dot.component_mul(&sat_mask);
-        let a1 = -to3(mat_vec(&self.gains.kx, &xb_dot))
-            - to3(mat_vec(&self.gains.kxdot, &xb_ddot))
+        let a1 = -mat_vec3(&self.gains.kx, &xb_dot)
+            - mat_vec3(&self.gains.kxdot, &xb_ddot)
             - kz_sat(&sat_dot);
         let f_dot = -a1.dot(&b3) - a0.dot(&b3_dot);
         // δu̇ of the prediction: the estimate Δ̂ is held constant; the linear-model form
@@ -528,8 +527,8 @@ impl ControlLaw for FlexibleCableController {
             }
             None => DVector::zeros(d),
         };
-        let a2 = -to3(mat_vec(&self.gains.kx, &xb_ddot))
-            - to3(mat_vec(&self.gains.kxdot, &xb_dddot))
+        let a2 = -mat_vec3(&self.gains.kx, &xb_ddot)
+            - mat_vec3(&self.gains.kxdot, &xb_dddot)
             - kz_sat(&sat_ddot);
         let a = Jet::new(a0, a1, a2);
 

@@ -15,6 +15,7 @@
 //! gains (callgrind); the 46-row products take 1.8.
 
 use nalgebra::{DMatrix, DVector};
+use slung_geometry::Vec3;
 
 /// A x (panics when the shapes do not fit, as nalgebra's product does).
 pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
@@ -59,10 +60,31 @@ pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
     y
 }
 
+/// A x for an A of three rows as a vector, without a heap allocation (the Ch. 3
+/// controller's gains; panics when the shapes do not fit).
+pub fn mat_vec3(a: &DMatrix<f64>, x: &DVector<f64>) -> Vec3 {
+    let (n, m) = a.shape();
+    assert!(
+        n == 3 && m == x.len(),
+        "mat_vec3: A is {n}×{m}, x has {} rows",
+        x.len()
+    );
+    if m == 0 {
+        return Vec3::zeros();
+    }
+    Vec3::from(few_rows_array::<3>(a, x))
+}
+
 /// A x for an A of N rows (N known when compiling, so every column's N multiply-adds are
 /// unrolled and y is held in registers across the columns), in nalgebra's order:
 /// y = A₀x₀, then y += Aⱼxⱼ. m ≥ 1 (checked by the caller).
 fn few_rows<const N: usize>(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
+    DVector::from_column_slice(&few_rows_array::<N>(a, x))
+}
+
+/// [`few_rows`]' product as an array.
+#[inline(always)]
+fn few_rows_array<const N: usize>(a: &DMatrix<f64>, x: &DVector<f64>) -> [f64; N] {
     let mut columns = a
         .as_slice()
         .chunks_exact(N)
@@ -75,7 +97,7 @@ fn few_rows<const N: usize>(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> 
             y[i] += c[i] * xj;
         }
     }
-    DVector::from_column_slice(&y)
+    y
 }
 
 /// y += c₀x₀, then += c₁x₁, …, += c_{K−1}x_{K−1}, element by element in one pass over y
@@ -140,6 +162,10 @@ mod tests {
             let a = DMatrix::from_vec(n, m, a);
             let x = DVector::from_vec(x);
             prop_assert_eq!(bits(&mat_vec(&a, &x)), bits(&(&a * &x)));
+            if n == 3 {
+                let v = mat_vec3(&a, &x);
+                prop_assert_eq!(bits(&DVector::from_column_slice(v.as_slice())), bits(&(&a * &x)));
+            }
         }
     }
 }
