@@ -133,8 +133,8 @@ impl<S: PlantState> ManifoldPlant<S> {
 /// of [`ManifoldPlant::advance`] (every number finite, [`PlantState::manifold_drift`] ≤
 /// [`MANIFOLD_DRIFT_LIMIT`]) would pass too; when it does not pass, the exact checks
 /// decide, so the plants' behaviour is theirs. Why: the exact checks, a branch per number
-/// and the full product RᵀR per rotation, were 6 % of a Ch. 4 box step (2.7k of 44.3k
-/// instructions, callgrind); this is ≈ 0.6k.
+/// and the full product RᵀR per rotation, were ≈ 1.8k of a Ch. 4 box step's 44.3k
+/// instructions (callgrind); this is ≈ 0.8k.
 ///
 /// * The vectors are summed: a sum is finite when every term is (a finite sum of huge
 ///   terms can overflow to infinity, which only sends the state to the exact checks).

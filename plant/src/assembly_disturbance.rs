@@ -12,8 +12,9 @@ pub struct AssemblyDisturbance {
 }
 
 impl AssemblyDisturbance {
-    /// Δ_xi of vehicle i. (`#[inline]`: the analytic plant reads it four times a step
-    /// per vehicle, across the crate boundary; a call was ≈ 30 instructions of the ≈ 40.)
+    /// Δ_xi of vehicle i. (`#[inline]`, as `moment`: the analytic plant reads both at
+    /// every evaluation, four a step, across the crate boundary; the two calls were ≈ 40
+    /// of the ≈ 77 instructions a vehicle and evaluation of its `vehicle_forces`.)
     #[inline]
     pub fn force(&self, i: usize) -> Vec3 {
         self.vehicle_force
