@@ -43,9 +43,9 @@ use crate::gain_design::{is_hurwitz, lyapunov, spectral_abscissa, DesignError};
 use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
 use crate::linearization::CableLinearization;
-use crate::mat_vec::{mat_vec, mat_vec3};
+use crate::mat_vec::{mat_vec3, mat_vec_into};
 use crate::reference::{FixedHeading, HeadingReference};
-use crate::saturation::{advance_integral, sat};
+use crate::saturation::{advance_integral_into, sat};
 use crate::Diagnostics;
 use crate::{ControlError, Gain};
 
@@ -445,43 +445,51 @@ impl ControlLaw for FlexibleCableController {
         let d = self.lin.dim();
         let e3 = Vec3::z();
         let body = &measured.body;
-        let z = self.lin.coordinates(measured, &self.x_d);
-        let xb = z.rows(0, d).clone_owned();
-        let xb_dot = z.rows(d, d).clone_owned();
         let weight = self.lin.total_mass * GRAVITY;
+        // One scratch for every d-vector of the evaluation (one allocation, where each
+        // product and difference used to allocate its own): [𝐱 | 𝐱̇ | 𝐱̈] side by side,
+        // so z₁ = (𝐱, 𝐱̇) and its derivative (𝐱̇, 𝐱̈) are slices of it, then
+        // sat_σ(e_𝐱), its mask, 𝐆·, the right-hand sides, 𝐱⃛ and the saturated rates.
+        let mut scratch = vec![0.0; 10 * d];
+        let (jets, rest) = scratch.split_at_mut(3 * d);
+        let (sat_e, rest) = rest.split_at_mut(d);
+        let (sat_mask, rest) = rest.split_at_mut(d);
+        let (g_x, rest) = rest.split_at_mut(d);
+        let (rhs, rest) = rest.split_at_mut(d);
+        let (xb_dddot, rest) = rest.split_at_mut(d);
+        let (sat_dot, sat_ddot) = rest.split_at_mut(d);
+        self.lin
+            .coordinates_into(measured, &self.x_d, &mut jets[..2 * d]);
 
         // Integral term and its derivatives along the linear prediction.
-        let (int_term, e_dot, pb_t) = match &self.integral {
-            Some(i) => (Some(i), mat_vec(&i.pb_t, &z), Some(&i.pb_t)),
-            None => (None, DVector::zeros(d), None),
-        };
-        let (sat_e, sat_mask) = match int_term {
-            Some(i) => {
-                let s = own.e_x.map(|v| sat(v, i.sigma));
-                let mask = own.e_x.map(|v| if v.abs() < i.sigma { 1.0 } else { 0.0 });
-                (s, mask)
+        let mut e_dot = DVector::<f64>::zeros(d);
+        if let Some(i) = &self.integral {
+            mat_vec_into(&i.pb_t, &jets[..2 * d], e_dot.as_mut_slice());
+            for ((s, m), v) in sat_e.iter_mut().zip(sat_mask.iter_mut()).zip(&own.e_x) {
+                *s = sat(*v, i.sigma);
+                *m = if v.abs() < i.sigma { 1.0 } else { 0.0 };
             }
-            None => (DVector::zeros(d), DVector::zeros(d)),
-        };
-        let kz_sat = |v: &DVector<f64>| match int_term {
+        }
+        let kz_sat = |v: &[f64]| match &self.integral {
             Some(i) => mat_vec3(&i.k_z, v),
             None => Vec3::zeros(),
         };
-        let delta_hat = kz_sat(&sat_e);
+        let delta_hat = kz_sat(sat_e);
 
-        let a0 = -mat_vec3(&self.gains.kx, &xb)
-            - mat_vec3(&self.gains.kxdot, &xb_dot)
+        let a0 = -mat_vec3(&self.gains.kx, &jets[..d])
+            - mat_vec3(&self.gains.kxdot, &jets[d..2 * d])
             - delta_hat
             - e3 * weight;
         let b3: Vec3 = body.r.column(2).into();
         let b3_dot: Vec3 = body.r * body.omega.cross(&e3);
         let f = -a0.dot(&b3);
-        let force = |v: Vec3| {
-            let mut g = DVector::<f64>::zeros(d);
-            g[0] = v.x;
-            g[1] = v.y;
-            g[2] = v.z;
-            g
+        // 𝐁v − 𝐆 y for a force v on the vehicle (𝐁 = [I₃ 0]ᵀ), into `rhs`: the
+        // right-hand side 𝐌 ÿ of the linear model.
+        let force_minus = |v: Vec3, g_y: &[f64], rhs: &mut [f64]| {
+            for (k, (r, gy)) in rhs.iter_mut().zip(g_y).enumerate() {
+                let force = if k < 3 { v[k] } else { 0.0 };
+                *r = force - gy;
+            }
         };
         // 𝐱̈ predicted by the linear model, with an estimate of the external force.
         let (delta_pred, sample) = match self.prediction {
@@ -502,34 +510,37 @@ impl ControlLaw for FlexibleCableController {
             }
         };
         let du = -b3 * f + e3 * weight + delta_pred;
-        let xb_ddot = mat_vec(&self.lin.m_inv, &(force(du) - mat_vec(&self.lin.g, &xb)));
-        let sat_dot = e_dot.component_mul(&sat_mask);
-        let a1 = -mat_vec3(&self.gains.kx, &xb_dot)
-            - mat_vec3(&self.gains.kxdot, &xb_ddot)
-            - kz_sat(&sat_dot);
+        let (xb, derivatives) = jets.split_at_mut(d);
+        let (xb_dot, xb_ddot) = derivatives.split_at_mut(d);
+        mat_vec_into(&self.lin.g, xb, g_x);
+        force_minus(du, g_x, rhs);
+        mat_vec_into(&self.lin.m_inv, rhs, xb_ddot);
+        for ((s, e), m) in sat_dot.iter_mut().zip(e_dot.iter()).zip(sat_mask.iter()) {
+            *s = e * m;
+        }
+        let a1 = -mat_vec3(&self.gains.kx, xb_dot)
+            - mat_vec3(&self.gains.kxdot, xb_ddot)
+            - kz_sat(sat_dot);
         let f_dot = -a1.dot(&b3) - a0.dot(&b3_dot);
         // δu̇ of the prediction: the estimate Δ̂ is held constant; the linear-model form
         // carries the derivative of its estimate K_z sat_σ(e_𝐱).
         let du_dot = match self.prediction {
             AccelerationPrediction::MomentumEstimate { .. } => -b3 * f_dot - b3_dot * f,
-            AccelerationPrediction::LinearModel => -b3 * f_dot - b3_dot * f + kz_sat(&sat_dot),
+            AccelerationPrediction::LinearModel => -b3 * f_dot - b3_dot * f + kz_sat(sat_dot),
         };
-        let xb_dddot = mat_vec(
-            &self.lin.m_inv,
-            &(force(du_dot) - mat_vec(&self.lin.g, &xb_dot)),
-        );
-        let sat_ddot = match pb_t {
-            Some(pb) => {
-                let mut zd = DVector::<f64>::zeros(2 * d);
-                zd.rows_mut(0, d).copy_from(&xb_dot);
-                zd.rows_mut(d, d).copy_from(&xb_ddot);
-                mat_vec(pb, &zd).component_mul(&sat_mask)
+        mat_vec_into(&self.lin.g, xb_dot, g_x);
+        force_minus(du_dot, g_x, rhs);
+        mat_vec_into(&self.lin.m_inv, rhs, xb_dddot);
+        if let Some(i) = &self.integral {
+            // (P𝔹)ᵀ ż₁ with ż₁ = (𝐱̇, 𝐱̈), masked where e_𝐱 is saturated.
+            mat_vec_into(&i.pb_t, &jets[d..], sat_ddot);
+            for (s, m) in sat_ddot.iter_mut().zip(sat_mask.iter()) {
+                *s *= m;
             }
-            None => DVector::zeros(d),
-        };
-        let a2 = -mat_vec3(&self.gains.kx, &xb_ddot)
-            - mat_vec3(&self.gains.kxdot, &xb_dddot)
-            - kz_sat(&sat_ddot);
+        }
+        let a2 = -mat_vec3(&self.gains.kx, &jets[2 * d..])
+            - mat_vec3(&self.gains.kxdot, xb_dddot)
+            - kz_sat(sat_ddot);
         let a = Jet::new(a0, a1, a2);
 
         let h = self.heading.sample(t);
@@ -577,11 +588,20 @@ impl ControlLaw for FlexibleCableController {
     }
 
     fn advance(&self, own: &CableState, rate: &CableState, dt: f64) -> CableState {
+        let mut next = CableState {
+            e_x: DVector::zeros(own.e_x.len()),
+            e_i: Vec3::zeros(),
+            momentum: None,
+        };
+        self.advance_into(own, rate, dt, &mut next);
+        next
+    }
+
+    fn advance_into(&self, own: &CableState, rate: &CableState, dt: f64, next: &mut CableState) {
         let anti_windup = self.integral.as_ref().filter(|i| i.anti_windup);
-        CableState {
-            e_x: advance_integral(&own.e_x, &rate.e_x, dt, anti_windup.map(|i| i.sigma)),
-            e_i: own.e_i + rate.e_i * dt,
-            momentum: rate.momentum,
-        }
+        let sigma = anti_windup.map(|i| i.sigma);
+        advance_integral_into(&own.e_x, &rate.e_x, dt, sigma, &mut next.e_x);
+        next.e_i = own.e_i + rate.e_i * dt;
+        next.momentum = rate.momentum;
     }
 }

@@ -108,6 +108,13 @@ pub trait ControlLaw {
     /// ζ advanced by `dt` with the rate `rate` (explicit Euler plus any projection).
     fn advance(&self, own: &Self::Own, rate: &Self::Rate, dt: f64) -> Self::Own;
 
+    /// [`advance`](Self::advance) into `next`, an own state no longer needed whose
+    /// storage a law may reuse ([`Integrated`] passes the one of two steps ago); the
+    /// same ζ as `advance`. The default replaces `next`.
+    fn advance_into(&self, own: &Self::Own, rate: &Self::Rate, dt: f64, next: &mut Self::Own) {
+        *next = self.advance(own, rate, dt);
+    }
+
     /// The error of this law at time `t`: it is reported under the law's name.
     fn fail(&self, t: f64, problem: String) -> ControlError {
         ControlError::Failed {
@@ -221,11 +228,22 @@ impl<L: ControlLaw> Integrated<L> {
                 ),
             ));
         }
-        let next = self.law.advance(&self.own, &out.rate, dt);
+        // ζ_{k+1} into the storage of ζ_{k−1}, and this step's record into the last
+        // one's: a step allocates nothing here once the first has run.
+        let next = match self.previous.take() {
+            Some(mut spare) => {
+                self.law.advance_into(&self.own, &out.rate, dt, &mut spare);
+                spare
+            }
+            None => self.law.advance(&self.own, &out.rate, dt),
+        };
         self.previous = Some(std::mem::replace(&mut self.own, next));
-        let record = self.record_of(out.inputs, out.diagnostics);
-        let record = self.last.insert(record);
-        Ok(&record.applied)
+        if let Some(record) = &mut self.last {
+            fill_record(&self.mixers, record, out.inputs, out.diagnostics);
+        } else {
+            self.last = Some(self.record_of(out.inputs, out.diagnostics));
+        }
+        Ok(self.last.as_ref().map_or(&[], |r| r.applied.as_slice()))
     }
 
     /// What a step commanding `commanded` would apply: each vehicle's command through
@@ -238,30 +256,51 @@ impl<L: ControlLaw> Integrated<L> {
         diagnostics: L::Diagnostics,
     ) -> StepRecord<L::Diagnostics> {
         let n = commanded.len();
-        let mut applied = Vec::with_capacity(n);
-        let mut rotors = Vec::with_capacity(n);
-        let mut saturated = Vec::with_capacity(n);
-        for (i, u) in commanded.iter().enumerate() {
-            match self.mixers.get(i).and_then(Option::as_ref) {
-                Some(m) => {
-                    let s = m.saturate(u);
-                    applied.push(s.input);
-                    rotors.push(Some(s.rotors));
-                    saturated.push(s.clamped);
-                }
-                None => {
-                    applied.push(*u);
-                    rotors.push(None);
-                    saturated.push(false);
-                }
-            }
-        }
-        StepRecord {
-            commanded,
-            applied,
-            rotors,
-            saturated,
+        let mut record = StepRecord {
+            commanded: Vec::new(),
+            applied: Vec::with_capacity(n),
+            rotors: Vec::with_capacity(n),
+            saturated: Vec::with_capacity(n),
             diagnostics,
+        };
+        fill_applied(&self.mixers, &mut record, &commanded);
+        record.commanded = commanded;
+        record
+    }
+}
+
+/// `record` made the record of a step commanding `commanded` ([`Integrated::record_of`]),
+/// in the vectors it has.
+fn fill_record<D>(
+    mixers: &[Option<RotorMixer>],
+    record: &mut StepRecord<D>,
+    commanded: Vec<Input>,
+    diagnostics: D,
+) {
+    fill_applied(mixers, record, &commanded);
+    record.commanded = commanded;
+    record.diagnostics = diagnostics;
+}
+
+/// `record`'s applied inputs, rotor thrusts and saturation flags for `commanded`: each
+/// vehicle's command through its mixer where it has one, as it is otherwise.
+fn fill_applied<D>(mixers: &[Option<RotorMixer>], record: &mut StepRecord<D>, commanded: &[Input]) {
+    record.applied.clear();
+    record.rotors.clear();
+    record.saturated.clear();
+    for (i, u) in commanded.iter().enumerate() {
+        match mixers.get(i).and_then(Option::as_ref) {
+            Some(m) => {
+                let s = m.saturate(u);
+                record.applied.push(s.input);
+                record.rotors.push(Some(s.rotors));
+                record.saturated.push(s.clamped);
+            }
+            None => {
+                record.applied.push(*u);
+                record.rotors.push(None);
+                record.saturated.push(false);
+            }
         }
     }
 }

@@ -131,8 +131,21 @@ impl CableLinearization {
     /// controller uses them (eq. `delu`): 𝐱 = (x − x_d, Cᵀ(e₃ × q₁), …),
     /// 𝐱̇ = (v, Cᵀω₁, …). To first order Cᵀ(e₃ × qᵢ) = Cᵀξᵢ and Cᵀωᵢ = Cᵀξ̇ᵢ.
     pub fn coordinates(&self, state: &State, x_d: &Vec3) -> DVector<f64> {
+        let mut z = DVector::<f64>::zeros(2 * self.dim());
+        self.coordinates_into(state, x_d, z.as_mut_slice());
+        z
+    }
+
+    /// [`CableLinearization::coordinates`] into `z` (2(3 + 2n) entries, every one
+    /// written when the state has the n links; the rest left as they are).
+    pub fn coordinates_into(&self, state: &State, x_d: &Vec3, z: &mut [f64]) {
         let d = self.dim();
-        let mut z = DVector::<f64>::zeros(2 * d);
+        assert_eq!(
+            z.len(),
+            2 * d,
+            "coordinates: z has {} entries, not 2·{d}",
+            z.len()
+        );
         let dx = state.body.x - x_d;
         for k in 0..3 {
             z[k] = dx[k];
@@ -145,6 +158,5 @@ impl CableLinearization {
             z[d + 3 + 2 * i] = l.omega.x;
             z[d + 3 + 2 * i + 1] = l.omega.y;
         }
-        z
     }
 }

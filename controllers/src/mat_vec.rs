@@ -19,10 +19,24 @@ use slung_geometry::Vec3;
 
 /// A x (panics when the shapes do not fit, as nalgebra's product does).
 pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
+    let mut y = DVector::<f64>::zeros(a.nrows());
+    mat_vec_into(a, x.as_slice(), y.as_mut_slice());
+    y
+}
+
+/// y = A x into `y`, which the caller owns (a controller's scratch: no allocation);
+/// panics when the shapes do not fit.
+pub fn mat_vec_into(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     let (n, m) = a.shape();
-    assert_eq!(m, x.len(), "mat_vec: A is {n}×{m}, x has {} rows", x.len());
+    assert!(
+        m == x.len() && n == y.len(),
+        "mat_vec: A is {n}×{m}, x has {} rows, y {}",
+        x.len(),
+        y.len()
+    );
     if m == 0 || n == 0 {
-        return DVector::zeros(n);
+        y.fill(0.0);
+        return;
     }
     // Up to 16 rows all of y stays in registers (eight of SSE2's sixteen): the gains
     // (three rows per vehicle) and every product of the Ch. 3 controller, whose model
@@ -30,39 +44,39 @@ pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
     macro_rules! up_to_16_rows {
         ($($n:literal)*) => {
             match n {
-                $($n => return few_rows::<$n>(a, x),)*
+                $($n => {
+                    y.copy_from_slice(&few_rows_array::<$n>(a, x));
+                    return;
+                })*
                 _ => {}
             }
         };
     }
     up_to_16_rows!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
-    let mut y = DVector::<f64>::zeros(n);
     let (first, rest) = a.as_slice().split_at(n);
-    let (x0, x_rest) = x.as_slice().split_at(1);
-    let out = &mut y.as_mut_slice()[..n];
+    let (x0, x_rest) = x.split_at(1);
     // y = A₀ x₀ (a product, not 0 + A₀x₀: the sign of a zero is nalgebra's).
-    for (yi, ai) in out.iter_mut().zip(first) {
+    for (yi, ai) in y.iter_mut().zip(first) {
         *yi = ai * x0[0];
     }
     let blocks = rest.chunks_exact(4 * n);
     let xs = x_rest.chunks_exact(4);
     let (tail, x_tail) = (blocks.remainder(), xs.remainder());
     for (block, xb) in blocks.zip(xs) {
-        add_columns::<4>(out, block, xb);
+        add_columns::<4>(y, block, xb);
     }
     // The last one to three columns in one pass too.
     match x_tail.len() {
-        3 => add_columns::<3>(out, tail, x_tail),
-        2 => add_columns::<2>(out, tail, x_tail),
-        1 => add_columns::<1>(out, tail, x_tail),
+        3 => add_columns::<3>(y, tail, x_tail),
+        2 => add_columns::<2>(y, tail, x_tail),
+        1 => add_columns::<1>(y, tail, x_tail),
         _ => {}
     }
-    y
 }
 
 /// A x for an A of three rows as a vector, without a heap allocation (the Ch. 3
 /// controller's gains; panics when the shapes do not fit).
-pub fn mat_vec3(a: &DMatrix<f64>, x: &DVector<f64>) -> Vec3 {
+pub fn mat_vec3(a: &DMatrix<f64>, x: &[f64]) -> Vec3 {
     let (n, m) = a.shape();
     assert!(
         n == 3 && m == x.len(),
@@ -78,19 +92,14 @@ pub fn mat_vec3(a: &DMatrix<f64>, x: &DVector<f64>) -> Vec3 {
 /// A x for an A of N rows (N known when compiling, so every column's N multiply-adds are
 /// unrolled and y is held in registers across the columns), in nalgebra's order:
 /// y = A₀x₀, then y += Aⱼxⱼ. m ≥ 1 (checked by the caller).
-fn few_rows<const N: usize>(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
-    DVector::from_column_slice(&few_rows_array::<N>(a, x))
-}
-
-/// [`few_rows`]' product as an array.
 #[inline(always)]
-fn few_rows_array<const N: usize>(a: &DMatrix<f64>, x: &DVector<f64>) -> [f64; N] {
+fn few_rows_array<const N: usize>(a: &DMatrix<f64>, x: &[f64]) -> [f64; N] {
     let mut columns = a
         .as_slice()
         .chunks_exact(N)
         .map(|c| <&[f64; N]>::try_from(c).expect("columns of N rows"));
     let first = columns.next().expect("m ≥ 1");
-    let (x0, x_rest) = x.as_slice().split_first().expect("m ≥ 1");
+    let (x0, x_rest) = x.split_first().expect("m ≥ 1");
     let mut y: [f64; N] = std::array::from_fn(|i| first[i] * x0);
     for (c, xj) in columns.zip(x_rest) {
         for i in 0..N {
@@ -162,8 +171,13 @@ mod tests {
             let a = DMatrix::from_vec(n, m, a);
             let x = DVector::from_vec(x);
             prop_assert_eq!(bits(&mat_vec(&a, &x)), bits(&(&a * &x)));
+            // Into a buffer that held something else (a reused scratch): every entry
+            // is written.
+            let mut y = vec![f64::NAN; n];
+            mat_vec_into(&a, x.as_slice(), &mut y);
+            prop_assert_eq!(bits(&DVector::from_vec(y)), bits(&(&a * &x)));
             if n == 3 {
-                let v = mat_vec3(&a, &x);
+                let v = mat_vec3(&a, x.as_slice());
                 prop_assert_eq!(bits(&DVector::from_column_slice(v.as_slice())), bits(&(&a * &x)));
             }
         }

@@ -19,9 +19,35 @@ pub(crate) fn advance_integral(
     dt: f64,
     anti_windup: Option<f64>,
 ) -> DVector<f64> {
-    let mut next = e + rate * dt;
-    if let Some(sigma) = anti_windup {
-        next.apply(|v| *v = sat(*v, sigma));
-    }
+    let mut next = DVector::zeros(e.len());
+    advance_integral_into(e, rate, dt, anti_windup, &mut next);
     next
+}
+
+/// [`advance_integral`] into `next` (resized when its length differs).
+pub(crate) fn advance_integral_into(
+    e: &DVector<f64>,
+    rate: &DVector<f64>,
+    dt: f64,
+    anti_windup: Option<f64>,
+    next: &mut DVector<f64>,
+) {
+    assert_eq!(
+        e.len(),
+        rate.len(),
+        "advance_integral: e and ė differ in length"
+    );
+    if next.len() != e.len() {
+        *next = DVector::zeros(e.len());
+    }
+    // e + (ė dt) component by component.
+    let out = next.as_mut_slice();
+    for ((n, e), r) in out.iter_mut().zip(e.as_slice()).zip(rate.as_slice()) {
+        *n = e + r * dt;
+    }
+    if let Some(sigma) = anti_windup {
+        for n in out {
+            *n = sat(*n, sigma);
+        }
+    }
 }

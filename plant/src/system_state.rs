@@ -15,12 +15,31 @@ use slung_models::System;
 use crate::{AssemblyState, LinkState, PlantError, PointMotion, RigidBodyState, State};
 
 /// The state of a system of either kind at time t, thesis frame (e₃ down).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub enum SystemState {
     /// A vehicle with its cable (thesis Ch. 2–3).
     Vehicle(State),
     /// Several vehicles carrying a rigid payload (thesis Ch. 4).
     Assembly(AssemblyState),
+}
+
+impl Clone for SystemState {
+    fn clone(&self) -> Self {
+        match self {
+            SystemState::Vehicle(s) => SystemState::Vehicle(s.clone()),
+            SystemState::Assembly(s) => SystemState::Assembly(s.clone()),
+        }
+    }
+
+    /// Into the vectors already there when both are of one kind (a copy kept every
+    /// control step allocates nothing); a state of the other kind is replaced.
+    fn clone_from(&mut self, source: &Self) {
+        match (self, source) {
+            (SystemState::Vehicle(s), SystemState::Vehicle(o)) => s.clone_from(o),
+            (SystemState::Assembly(s), SystemState::Assembly(o)) => s.clone_from(o),
+            (s, o) => *s = o.clone(),
+        }
+    }
 }
 
 impl From<State> for SystemState {
@@ -166,5 +185,78 @@ impl SystemState {
                 model.name()
             ))),
         }
+    }
+}
+
+#[cfg(test)]
+mod clone_tests {
+    use slung_geometry::{Mat3, Vec3};
+
+    use super::*;
+    use crate::CarrierState;
+
+    fn body(x: f64) -> RigidBodyState {
+        RigidBodyState {
+            x: Vec3::new(x, 0.0, 0.0),
+            v: Vec3::zeros(),
+            r: Mat3::identity(),
+            omega: Vec3::zeros(),
+        }
+    }
+
+    fn link(y: f64) -> LinkState {
+        LinkState {
+            q: Vec3::z(),
+            omega: Vec3::new(0.0, y, 0.0),
+        }
+    }
+
+    fn vehicle(t: f64, links: usize) -> SystemState {
+        SystemState::Vehicle(State {
+            t,
+            body: body(t),
+            links: (0..links).map(|i| link(t + i as f64)).collect(),
+        })
+    }
+
+    fn assembly(t: f64) -> SystemState {
+        SystemState::Assembly(AssemblyState {
+            t,
+            payload: body(t),
+            carriers: vec![CarrierState {
+                r: Mat3::identity(),
+                omega: Vec3::new(t, 0.0, 0.0),
+                links: vec![link(t); 3],
+            }],
+        })
+    }
+
+    /// `clone_from` between states of one kind copies into the vectors already there
+    /// (the copy an instrumented controller keeps each step); across kinds it replaces.
+    #[test]
+    fn clone_from_copies_into_a_state_of_its_kind_and_replaces_another() {
+        let source = vehicle(2.0, 4);
+        let mut same = vehicle(1.0, 4);
+        let buffer = same.as_vehicle().unwrap().links.as_ptr();
+        same.clone_from(&source);
+        assert_eq!(same, source);
+        assert_eq!(same.as_vehicle().unwrap().links.as_ptr(), buffer);
+
+        let source = assembly(3.0);
+        let mut same = assembly(1.0);
+        let buffer = same.as_assembly().unwrap().carriers[0].links.as_ptr();
+        same.clone_from(&source);
+        assert_eq!(same, source);
+        assert_eq!(
+            same.as_assembly().unwrap().carriers[0].links.as_ptr(),
+            buffer
+        );
+
+        let mut other = vehicle(1.0, 2);
+        other.clone_from(&source);
+        assert_eq!(other, source);
+        let mut other = assembly(1.0);
+        other.clone_from(&vehicle(5.0, 3));
+        assert_eq!(other, vehicle(5.0, 3));
     }
 }

@@ -1,14 +1,19 @@
 //! The controller a closed-loop run steps: an [`Integrated`] law from
 //! `slung_controllers`, wrapped so that every step leaves a row of diagnostics (the
 //! columns of `control.csv`, docs/trace-format.md) that the run loop reads through
-//! [`Controller::last_diagnostics`]. The last trace row (at the end time, where no step
+//! [`Controller::last_diagnostics`]. The row is built when it is read, from the
+//! measured state the wrapper keeps a copy of: a run writes one every output step, and
+//! building it at every control step cost the Ch. 3 loop 1.6k instructions a step
+//! (callgrind), a copy of the state ≈ 0.1k. The last trace row (at the end time, where no step
 //! starts) is filled by [`Controller::probe_diagnostics`], which evaluates the pure law
 //! at that state without advancing it. One wrapper for every law; what a row holds is
 //! the law's ([`DiagnosticRow`]: `vehicle_diagnostics.rs` for Ch. 2–3,
 //! `assembly_diagnostics.rs` for Ch. 4).
 
+use std::cell::{Cell, OnceCell};
+
 use slung_controllers::{
-    measured_as, ControlError, ControlLaw, Controller, Integrated, RotorMixer, StepRecord,
+    measured_as, ControlError, ControlLaw, Controller, Integrated, Measured, RotorMixer, StepRecord,
 };
 use slung_models::System;
 use slung_plant::{Input, SystemState};
@@ -35,8 +40,12 @@ pub struct Instrumented<L: ControlLaw> {
     inner: Integrated<L>,
     system: System,
     allocation: Vec<Option<RotorMixer>>,
-    /// The row of the last step.
-    row: Vec<f64>,
+    /// The state the last step measured (copied into the same vectors each step).
+    measured: Option<SystemState>,
+    /// The row of the last step, built on its first read.
+    row: OnceCell<Vec<f64>>,
+    /// An earlier row's storage, for the next row to be built in.
+    spare: Cell<Vec<f64>>,
 }
 
 impl<L: DiagnosticRow> Instrumented<L> {
@@ -49,7 +58,9 @@ impl<L: DiagnosticRow> Instrumented<L> {
                 .map(|q| q.rotors.as_ref().map(RotorMixer::new))
                 .collect(),
             system: system.clone(),
-            row: Vec::new(),
+            measured: None,
+            row: OnceCell::new(),
+            spare: Cell::new(Vec::new()),
         }
     }
 
@@ -70,22 +81,14 @@ impl<L: DiagnosticRow> Controller for Instrumented<L> {
         dt: f64,
         inputs: &mut [Input],
     ) -> Result<(), ControlError> {
-        let state: &L::Measured = measured_as(self.inner.name(), measured)?;
         self.inner.step(measured, dt, inputs)?;
-        // The row is of the own state the step started from, which the wrapper keeps.
-        let (Some(own), Some(step)) = (
-            self.inner.own_state_before_last_step(),
-            self.inner.last_step(),
-        ) else {
-            return Err(ControlError::Failed {
-                name: self.inner.name().to_string(),
-                t: measured.t(),
-                problem: "the controller kept no record of its step".into(),
-            });
-        };
-        self.inner
-            .law()
-            .diagnostic_row(state, own, step, &self.allocation, &mut self.row);
+        match &mut self.measured {
+            Some(m) => m.clone_from(measured),
+            None => self.measured = Some(measured.clone()),
+        }
+        if let Some(row) = self.row.take() {
+            self.spare.set(row);
+        }
         Ok(())
     }
 
@@ -94,7 +97,19 @@ impl<L: DiagnosticRow> Controller for Instrumented<L> {
     }
 
     fn last_diagnostics(&self) -> Option<&[f64]> {
-        (!self.row.is_empty()).then_some(self.row.as_slice())
+        // The row is of the own state the step started from, which the wrapper keeps.
+        let measured = self.measured.as_ref()?;
+        let state = L::Measured::from_system(measured)?;
+        let own = self.inner.own_state_before_last_step()?;
+        let step = self.inner.last_step()?;
+        let row = self.row.get_or_init(|| {
+            let mut row = self.spare.take();
+            self.inner
+                .law()
+                .diagnostic_row(state, own, step, &self.allocation, &mut row);
+            row
+        });
+        (!row.is_empty()).then_some(row.as_slice())
     }
 
     fn probe_diagnostics(&self, measured: &SystemState) -> Result<Option<Vec<f64>>, ControlError> {
