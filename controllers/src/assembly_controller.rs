@@ -46,9 +46,9 @@ use crate::attitude::{attitude_moment, AttitudeGains, Feedforward};
 use crate::attitude_command::{attitude_from_thrust, Jet};
 use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
-use crate::mat_vec::mat_vec;
+use crate::mat_vec::mat_vec_into;
 use crate::reference::{FixedHeading, HeadingReference};
-use crate::saturation::{advance_integral, sat};
+use crate::saturation::{advance_integral_into, sat};
 use crate::{AssemblyDiagnostics, VehicleDiagnostics};
 use crate::{ControlError, Gain};
 
@@ -107,7 +107,7 @@ impl Default for AssemblyPrediction {
 
 /// The previous step as the residual estimator needs it (in 𝐌⁻¹ coordinates: module
 /// docs).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct ResidualSample {
     /// t, s.
     pub t: f64,
@@ -121,6 +121,29 @@ pub struct ResidualSample {
     pub b3: Vec<Vec3>,
     /// ê = 𝐌⁻¹d̂ at t.
     pub minv_d_hat: DVector<f64>,
+}
+
+impl Clone for ResidualSample {
+    fn clone(&self) -> Self {
+        Self {
+            t: self.t,
+            x_dot: self.x_dot.clone(),
+            minv_g_x: self.minv_g_x.clone(),
+            f: self.f.clone(),
+            b3: self.b3.clone(),
+            minv_d_hat: self.minv_d_hat.clone(),
+        }
+    }
+
+    /// Into the vectors already there (the controller's own state, advanced every step).
+    fn clone_from(&mut self, source: &Self) {
+        self.t = source.t;
+        self.x_dot.clone_from(&source.x_dot);
+        self.minv_g_x.clone_from(&source.minv_g_x);
+        self.f.clone_from(&source.f);
+        self.b3.clone_from(&source.b3);
+        self.minv_d_hat.clone_from(&source.minv_d_hat);
+    }
 }
 
 /// Own state: eᵤ ∈ ℝ³ⁿ, e_Iᵢ, and the last residual sample (a discrete update, copied
@@ -159,10 +182,6 @@ pub struct PayloadAssemblyController {
     /// 𝐌⁻¹𝐁 and 𝐌⁻¹𝐆 of `lin`, formed once (module docs).
     minv_b: DMatrix<f64>,
     minv_g: DMatrix<f64>,
-}
-
-fn to3(v: &DVector<f64>, i: usize) -> Vec3 {
-    Vec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2])
 }
 
 impl PayloadAssemblyController {
@@ -288,101 +307,171 @@ impl ControlLaw for PayloadAssemblyController {
         let t = measured.t;
         let n = self.lin.vehicles();
         let d = self.lin.dim();
-        let (x, xd) = self
-            .lin
-            .coordinates(measured, &self.x0_d)
-            .map_err(|e| self.fail(t, e))?;
-        let mut z = DVector::<f64>::zeros(2 * d);
-        z.rows_mut(0, d).copy_from(&x);
-        z.rows_mut(d, d).copy_from(&xd);
+        let m = 3 * n;
+        // One scratch for the evaluation's vectors (one allocation, where each product,
+        // sum and difference allocated its own): [𝐱 | 𝐱̇ | 𝐱̈] side by side, so z₁ = (𝐱, 𝐱̇)
+        // and ż₁ = (𝐱̇, 𝐱̈) are slices of it; then 𝐱⃛, two D-vectors of products, and the
+        // 3n-vectors. The vectors the rate keeps are its own.
+        let mut scratch = vec![0.0; 6 * d + 10 * m];
+        let (jets, rest) = scratch.split_at_mut(3 * d);
+        let (x_ddd, rest) = rest.split_at_mut(d);
+        let (prod_d, rest) = rest.split_at_mut(d);
+        let (prod_d2, rest) = rest.split_at_mut(d);
+        let (sat_e, rest) = rest.split_at_mut(m);
+        let (mask, rest) = rest.split_at_mut(m);
+        let (e_ddot, rest) = rest.split_at_mut(m);
+        let (pd, rest) = rest.split_at_mut(m);
+        let (prod_m, rest) = rest.split_at_mut(m);
+        let (forces, rest) = rest.split_at_mut(m);
+        let (sat1, rest) = rest.split_at_mut(m);
+        let (sat2, rest) = rest.split_at_mut(m);
+        let (f_dot, _) = rest.split_at_mut(n);
+        {
+            let (x, rest) = jets.split_at_mut(d);
+            self.lin
+                .coordinates_into(measured, &self.x0_d, x, &mut rest[..d])
+                .map_err(|e| self.fail(t, e))?;
+        }
         let e3 = Vec3::z();
         let u_star = &self.lin.equilibrium.force;
-
-        // Integral term, its rate and the saturation mask.
-        let m = 3 * n;
-        let (e_dot, sat_e, mask) = match &self.integral {
-            Some(i) => (
-                mat_vec(&i.l, &z),
-                own.e_u.map(|v| sat(v, i.sigma)) * i.k_z,
-                own.e_u.map(|v| if v.abs() < i.sigma { i.k_z } else { 0.0 }),
-            ),
-            None => (DVector::zeros(m), DVector::zeros(m), DVector::zeros(m)),
+        let at = |v: &[f64], i: usize| Vec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+        // y = A x + B w (both products, then their sum), into `y`, with `tmp` for B w.
+        let sum_of_products = |a: &DMatrix<f64>,
+                               x: &[f64],
+                               b: &DMatrix<f64>,
+                               w: &[f64],
+                               y: &mut [f64],
+                               tmp: &mut [f64]| {
+            mat_vec_into(a, x, y);
+            mat_vec_into(b, w, tmp);
+            for (y, t) in y.iter_mut().zip(tmp.iter()) {
+                *y += t;
+            }
+        };
+        // 𝐌⁻¹𝐁 δu for per-vehicle forces δu, into `y` (`stacked` holds δu stacked).
+        let minv_b = |du: &[Vec3], stacked: &mut [f64], y: &mut [f64]| {
+            for (s, f) in stacked.chunks_exact_mut(3).zip(du) {
+                s.copy_from_slice(f.as_slice());
+            }
+            mat_vec_into(&self.minv_b, stacked, y);
         };
 
+        // Integral term, its rate and the saturation mask.
+        let mut e_dot = DVector::<f64>::zeros(m);
+        if let Some(i) = &self.integral {
+            mat_vec_into(&i.l, &jets[..2 * d], e_dot.as_mut_slice());
+            for ((s, k), v) in sat_e
+                .iter_mut()
+                .zip(mask.iter_mut())
+                .zip(own.e_u.as_slice())
+            {
+                *s = sat(*v, i.sigma) * i.k_z;
+                *k = if v.abs() < i.sigma { i.k_z } else { 0.0 };
+            }
+        }
+
         // Aᵢ and fᵢ.
-        let pd = mat_vec(&self.gains.kx, &x) + mat_vec(&self.gains.kxdot, &xd);
+        let (x, rest) = jets.split_at(d);
+        let xd_slice = &rest[..d];
+        sum_of_products(&self.gains.kx, x, &self.gains.kxdot, xd_slice, pd, prod_m);
         let b3: Vec<Vec3> = measured
             .carriers
             .iter()
             .map(|c| c.r.column(2).into())
             .collect();
-        let b3_dot: Vec<Vec3> = measured
-            .carriers
-            .iter()
-            .map(|c| c.r * c.omega.cross(&e3))
-            .collect();
-        let a0: Vec<Vec3> = (0..n)
-            .map(|i| u_star[i] - to3(&pd, i) - to3(&sat_e, i))
-            .collect();
+        let mut vectors = vec![Vec3::zeros(); 5 * n];
+        let (b3_dot, rest3) = vectors.split_at_mut(n);
+        let (a0, rest3) = rest3.split_at_mut(n);
+        let (a1, rest3) = rest3.split_at_mut(n);
+        let (du, du_other) = rest3.split_at_mut(n);
+        for (bd, c) in b3_dot.iter_mut().zip(&measured.carriers) {
+            *bd = c.r * c.omega.cross(&e3);
+        }
+        for i in 0..n {
+            a0[i] = u_star[i] - at(pd, i) - at(sat_e, i);
+        }
         let f: Vec<f64> = (0..n).map(|i| -a0[i].dot(&b3[i])).collect();
 
         // 𝐱̈ predicted with the residual estimate ê = 𝐌⁻¹d̂ (module docs).
-        let minv_g_x = mat_vec(&self.minv_g, &x);
-        let minv_b =
-            |forces: &[Vec3]| mat_vec(&self.minv_b, &AssemblyLinearization::stacked_forces(forces));
-        let du: Vec<Vec3> = (0..n).map(|i| -b3[i] * f[i] - u_star[i]).collect();
-        let (minv_d_hat, sample) = match self.prediction {
-            AssemblyPrediction::LinearModel => (DVector::zeros(d), None),
-            AssemblyPrediction::MomentumResidual { tau } => {
-                let minv_d_hat = match &own.sample {
-                    Some(prev) if t > prev.t => {
-                        let h = t - prev.t;
-                        let du_bar: Vec<Vec3> = (0..n)
-                            .map(|i| -(prev.b3[i] + b3[i]) * (0.5 * prev.f[i]) - u_star[i])
-                            .collect();
-                        // 𝐌⁻¹ of (𝐩_k − 𝐩_{k−1})/Δt − (𝐁δū − 𝐆𝐱̄), 𝐱̄ the mean of 𝐱.
-                        let minv_g_x_bar = (&minv_g_x + &prev.minv_g_x) * 0.5;
-                        let raw = (&xd - &prev.x_dot) / h - (minv_b(&du_bar) - minv_g_x_bar);
-                        let alpha = if tau > 0.0 { (h / tau).min(1.0) } else { 1.0 };
-                        &prev.minv_d_hat + (raw - &prev.minv_d_hat) * alpha
+        let mut minv_g_x = DVector::<f64>::zeros(d);
+        mat_vec_into(&self.minv_g, x, minv_g_x.as_mut_slice());
+        for i in 0..n {
+            du[i] = -b3[i] * f[i] - u_star[i];
+        }
+        let minv_d_hat = match self.prediction {
+            AssemblyPrediction::LinearModel => DVector::zeros(d),
+            AssemblyPrediction::MomentumResidual { tau } => match &own.sample {
+                Some(prev) if t > prev.t => {
+                    let h = t - prev.t;
+                    for i in 0..n {
+                        du_other[i] = -(prev.b3[i] + b3[i]) * (0.5 * prev.f[i]) - u_star[i];
                     }
-                    Some(prev) => prev.minv_d_hat.clone(),
-                    None => DVector::zeros(d),
-                };
-                let s = ResidualSample {
-                    t,
-                    x_dot: xd.clone(),
-                    minv_g_x: minv_g_x.clone(),
-                    f: f.clone(),
-                    b3: b3.clone(),
-                    minv_d_hat: minv_d_hat.clone(),
-                };
-                (minv_d_hat, Some(s))
+                    minv_b(du_other, forces, prod_d);
+                    let alpha = if tau > 0.0 { (h / tau).min(1.0) } else { 1.0 };
+                    // 𝐌⁻¹ of (𝐩_k − 𝐩_{k−1})/Δt − (𝐁δū − 𝐆𝐱̄), 𝐱̄ the mean of 𝐱, filtered.
+                    let mut hat = DVector::<f64>::zeros(d);
+                    for k in 0..d {
+                        let minv_g_x_bar = (minv_g_x[k] + prev.minv_g_x[k]) * 0.5;
+                        let raw = (xd_slice[k] - prev.x_dot[k]) / h - (prod_d[k] - minv_g_x_bar);
+                        hat[k] = prev.minv_d_hat[k] + (raw - prev.minv_d_hat[k]) * alpha;
+                    }
+                    hat
+                }
+                Some(prev) => prev.minv_d_hat.clone(),
+                None => DVector::zeros(d),
+            },
+        };
+        minv_b(du, forces, prod_d);
+        {
+            let (_, rest) = jets.split_at_mut(2 * d);
+            for (k, x_dd) in rest.iter_mut().enumerate() {
+                *x_dd = prod_d[k] + minv_d_hat[k] - minv_g_x[k];
             }
-        };
-        let x_dd = minv_b(&du) + &minv_d_hat - &minv_g_x;
-        let mut z_dot = DVector::<f64>::zeros(2 * d);
-        z_dot.rows_mut(0, d).copy_from(&xd);
-        z_dot.rows_mut(d, d).copy_from(&x_dd);
-        let e_ddot = match &self.integral {
-            Some(i) => mat_vec(&i.l, &z_dot),
-            None => DVector::zeros(m),
-        };
+        }
+        if let Some(i) = &self.integral {
+            mat_vec_into(&i.l, &jets[d..], e_ddot);
+        }
 
         // Ȧᵢ, then ḟᵢ, δu̇ᵢ, 𝐱⃛ and Äᵢ.
-        let pd1 = mat_vec(&self.gains.kx, &xd) + mat_vec(&self.gains.kxdot, &x_dd);
-        let sat1 = e_dot.component_mul(&mask);
-        let a1: Vec<Vec3> = (0..n).map(|i| -to3(&pd1, i) - to3(&sat1, i)).collect();
-        let f_dot: Vec<f64> = (0..n)
-            .map(|i| -a1[i].dot(&b3[i]) - a0[i].dot(&b3_dot[i]))
-            .collect();
-        let du_dot: Vec<Vec3> = (0..n)
-            .map(|i| -b3[i] * f_dot[i] - b3_dot[i] * f[i])
-            .collect();
-        let x_ddd = minv_b(&du_dot) - mat_vec(&self.minv_g, &xd);
-        let pd2 = mat_vec(&self.gains.kx, &x_dd) + mat_vec(&self.gains.kxdot, &x_ddd);
-        let sat2 = e_ddot.component_mul(&mask);
-
+        let (xd_slice, x_dd) = jets[d..].split_at(d);
+        // pd1 = K_x 𝐱̇ + K_ẋ 𝐱̈ into `pd` (A₀'s no longer needed).
+        sum_of_products(
+            &self.gains.kx,
+            xd_slice,
+            &self.gains.kxdot,
+            x_dd,
+            pd,
+            prod_m,
+        );
+        for ((s, e), k) in sat1.iter_mut().zip(e_dot.as_slice()).zip(mask.iter()) {
+            *s = e * k;
+        }
+        for i in 0..n {
+            a1[i] = -at(pd, i) - at(sat1, i);
+            f_dot[i] = -a1[i].dot(&b3[i]) - a0[i].dot(&b3_dot[i]);
+            du_other[i] = -b3[i] * f_dot[i] - b3_dot[i] * f[i];
+        }
+        minv_b(du_other, forces, prod_d);
+        mat_vec_into(&self.minv_g, xd_slice, prod_d2);
+        for ((y, b), g) in x_ddd.iter_mut().zip(prod_d.iter()).zip(prod_d2.iter()) {
+            *y = b - g;
+        }
+        // pd2 = K_x 𝐱̈ + K_ẋ 𝐱⃛ into `pd`.
+        sum_of_products(&self.gains.kx, x_dd, &self.gains.kxdot, x_ddd, pd, prod_m);
+        for ((s, e), k) in sat2.iter_mut().zip(e_ddot.iter()).zip(mask.iter()) {
+            *s = e * k;
+        }
+        let sample = match self.prediction {
+            AssemblyPrediction::LinearModel => None,
+            AssemblyPrediction::MomentumResidual { .. } => Some(ResidualSample {
+                t,
+                x_dot: DVector::from_column_slice(xd_slice),
+                minv_g_x,
+                f: f.clone(),
+                b3: b3.clone(),
+                minv_d_hat,
+            }),
+        };
         let gains = AttitudeGains {
             k_r: self.attitude.k_r,
             k_omega: self.attitude.k_omega,
@@ -392,7 +481,7 @@ impl ControlLaw for PayloadAssemblyController {
         let mut vehicles = Vec::with_capacity(n);
         let mut e_i_dot = Vec::with_capacity(n);
         for i in 0..n {
-            let a2 = -to3(&pd2, i) - to3(&sat2, i);
+            let a2 = -at(pd, i) - at(sat2, i);
             let a = Jet::new(a0[i], a1[i], a2);
             let h = self.headings[i].sample(t);
             let cmd = attitude_from_thrust(&a, &heading_jet(&h))
@@ -466,16 +555,28 @@ impl ControlLaw for PayloadAssemblyController {
         rate: &AssemblyControllerState,
         dt: f64,
     ) -> AssemblyControllerState {
+        let mut next = AssemblyControllerState {
+            e_u: DVector::zeros(own.e_u.len()),
+            e_i: Vec::new(),
+            sample: None,
+        };
+        self.advance_into(own, rate, dt, &mut next);
+        next
+    }
+
+    fn advance_into(
+        &self,
+        own: &AssemblyControllerState,
+        rate: &AssemblyControllerState,
+        dt: f64,
+        next: &mut AssemblyControllerState,
+    ) {
         let anti_windup = self.integral.as_ref().filter(|i| i.anti_windup);
-        AssemblyControllerState {
-            e_u: advance_integral(&own.e_u, &rate.e_u, dt, anti_windup.map(|i| i.sigma)),
-            e_i: own
-                .e_i
-                .iter()
-                .zip(&rate.e_i)
-                .map(|(e, r)| e + r * dt)
-                .collect(),
-            sample: rate.sample.clone(),
-        }
+        let sigma = anti_windup.map(|i| i.sigma);
+        advance_integral_into(&own.e_u, &rate.e_u, dt, sigma, &mut next.e_u);
+        next.e_i.clear();
+        next.e_i
+            .extend(own.e_i.iter().zip(&rate.e_i).map(|(e, r)| e + r * dt));
+        next.sample.clone_from(&rate.sample);
     }
 }

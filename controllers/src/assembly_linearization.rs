@@ -373,6 +373,22 @@ impl AssemblyLinearization {
         state: &AssemblyState,
         x0_d: &Vec3,
     ) -> Result<(DVector<f64>, DVector<f64>), String> {
+        let d = self.dim();
+        let mut x = DVector::<f64>::zeros(d);
+        let mut xd = DVector::<f64>::zeros(d);
+        self.coordinates_into(state, x0_d, x.as_mut_slice(), xd.as_mut_slice())?;
+        Ok((x, xd))
+    }
+
+    /// [`AssemblyLinearization::coordinates`] into `x` and `xd` (D entries each, every
+    /// one written).
+    pub fn coordinates_into(
+        &self,
+        state: &AssemblyState,
+        x0_d: &Vec3,
+        x: &mut [f64],
+        xd: &mut [f64],
+    ) -> Result<(), String> {
         if state.carriers.len() != self.vehicles()
             || state
                 .carriers
@@ -383,8 +399,12 @@ impl AssemblyLinearization {
             return Err("the measured state does not fit the linearised model".into());
         }
         let d = self.dim();
-        let mut x = DVector::<f64>::zeros(d);
-        let mut xd = DVector::<f64>::zeros(d);
+        assert!(
+            x.len() == d && xd.len() == d,
+            "coordinates: x, ẋ have {} and {} entries, not {d}",
+            x.len(),
+            xd.len()
+        );
         let p = &state.payload;
         let dx = p.x - x0_d;
         for k in 0..3 {
@@ -401,13 +421,17 @@ impl AssemblyLinearization {
                 (a.cross(&(p.r * a)), a.cross(&(p.r * p.omega.cross(&a))))
             }
         };
-        let k = self.eta_dim();
-        let pt = self.eta_basis.transpose();
-        let er = &pt * DVector::from_column_slice(eta.as_slice());
-        let erd = &pt * DVector::from_column_slice(eta_dot.as_slice());
-        for r in 0..k {
-            x[3 + r] = er[r];
-            xd[3 + r] = erd[r];
+        // Pᵀη, Pᵀη̇: row r of Pᵀ is column r of P, summed in the order of the product
+        // Pᵀ · η (its first column's term, then the others added one by one).
+        for r in 0..self.eta_dim() {
+            let column = self.eta_basis.column(r);
+            let (mut er, mut erd) = (column[0] * eta[0], column[0] * eta_dot[0]);
+            for c in 1..3 {
+                er += column[c] * eta[c];
+                erd += column[c] * eta_dot[c];
+            }
+            x[3 + r] = er;
+            xd[3 + r] = erd;
         }
         let e3 = Vec3::z();
         for (i, c) in state.carriers.iter().enumerate() {
@@ -421,7 +445,7 @@ impl AssemblyLinearization {
                 xd[r + 1] = vd.y;
             }
         }
-        Ok((x, xd))
+        Ok(())
     }
 
     /// The 3-vector δuᵢ from the stacked δu.

@@ -14,18 +14,11 @@
 //! instruction a multiply-add where the passes over y took 3.2–3.5 on the box's 12 × 46
 //! gains (callgrind); the 46-row products take 1.8.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use slung_geometry::Vec3;
 
-/// A x (panics when the shapes do not fit, as nalgebra's product does).
-pub fn mat_vec(a: &DMatrix<f64>, x: &DVector<f64>) -> DVector<f64> {
-    let mut y = DVector::<f64>::zeros(a.nrows());
-    mat_vec_into(a, x.as_slice(), y.as_mut_slice());
-    y
-}
-
 /// y = A x into `y`, which the caller owns (a controller's scratch: no allocation);
-/// panics when the shapes do not fit.
+/// panics when the shapes do not fit, as nalgebra's product does.
 pub fn mat_vec_into(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     let (n, m) = a.shape();
     assert!(
@@ -128,6 +121,7 @@ fn add_columns<const K: usize>(y: &mut [f64], columns: &[f64], x: &[f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DVector;
     use proptest::prelude::*;
 
     /// The bits of each entry, every NaN as one (which NaN an addition of two returns
@@ -170,7 +164,6 @@ mod tests {
         ) {
             let a = DMatrix::from_vec(n, m, a);
             let x = DVector::from_vec(x);
-            prop_assert_eq!(bits(&mat_vec(&a, &x)), bits(&(&a * &x)));
             // Into a buffer that held something else (a reused scratch): every entry
             // is written.
             let mut y = vec![f64::NAN; n];

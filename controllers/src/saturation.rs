@@ -9,22 +9,12 @@ pub(crate) fn sat(v: f64, sigma: f64) -> f64 {
     v.clamp(-sigma, sigma)
 }
 
-/// The integrator state after one control step: e + ė dt, every component clamped to
-/// [−σ, σ] when `anti_windup` is `Some(σ)`. The print integrates without bound and
-/// saturates only the output, which stays pinned at ±k_zσ after a large transient until
-/// e unwinds (docs/controllers.md §4.2); both controllers clamp by default.
-pub(crate) fn advance_integral(
-    e: &DVector<f64>,
-    rate: &DVector<f64>,
-    dt: f64,
-    anti_windup: Option<f64>,
-) -> DVector<f64> {
-    let mut next = DVector::zeros(e.len());
-    advance_integral_into(e, rate, dt, anti_windup, &mut next);
-    next
-}
-
-/// [`advance_integral`] into `next` (resized when its length differs).
+/// The integrator state after one control step into `next`: e + ė dt, every component
+/// clamped to [−σ, σ] when `anti_windup` is `Some(σ)`. The print integrates without
+/// bound and saturates only the output, which stays pinned at ±k_zσ after a large
+/// transient until e unwinds (docs/controllers.md §4.2); both controllers clamp by
+/// default. `next` is the storage of an own state no longer needed, resized when its
+/// length differs.
 pub(crate) fn advance_integral_into(
     e: &DVector<f64>,
     rate: &DVector<f64>,
@@ -35,7 +25,7 @@ pub(crate) fn advance_integral_into(
     assert_eq!(
         e.len(),
         rate.len(),
-        "advance_integral: e and ė differ in length"
+        "advance_integral_into: e and ė differ in length"
     );
     if next.len() != e.len() {
         *next = DVector::zeros(e.len());
