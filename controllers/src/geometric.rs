@@ -16,8 +16,10 @@ use crate::attitude::{attitude_moment, AttitudeGains, Feedforward};
 use crate::attitude_command::{attitude_from_thrust, AttitudeCommand, Jet};
 use crate::flight_modes::{FlightMode, FlightPlan, ThrustPolicy};
 use crate::law::{ControlLaw, LawOutput};
+use crate::mat_vec::{mat_vec3, tr_mat_vec3};
 use crate::position::{
-    project_onto_ball, translational_command, AdaptiveLawX, PositionGains, TranslationalCommand,
+    project_onto_ball_in_place, translational_command, AdaptiveLawX, PositionGains,
+    TranslationalCommand,
 };
 use crate::reference::HeadingSample;
 use crate::Diagnostics;
@@ -183,7 +185,7 @@ impl GeometricController {
                 body,
             )
         };
-        let (cmd, f, trans): (AttitudeCommand, f64, Option<TranslationalCommand>) =
+        let (cmd, f, mut trans): (AttitudeCommand, f64, Option<TranslationalCommand>) =
             match &self.plan.phases()[phase].mode {
                 FlightMode::Attitude { reference, thrust } => {
                     let s = reference.sample(t);
@@ -208,7 +210,7 @@ impl GeometricController {
                     (cmd, tc.f, Some(tc))
                 }
             };
-        let cancel = wr * &own.theta_r;
+        let cancel = mat_vec3(wr, own.theta_r.as_slice());
         let att = attitude_moment(
             &self.attitude,
             Feedforward::Ch2,
@@ -216,17 +218,21 @@ impl GeometricController {
             &cmd,
             &body.r,
             &body.omega,
-            &Vec3::new(cancel[0], cancel[1], cancel[2]),
+            &cancel,
         );
-        let theta_r_rate = match &self.adaptive {
-            Some(a) => {
-                let e = att.error.e_omega + att.error.e_r * a.c2;
-                wr.transpose() * DVector::from_column_slice(e.as_slice()) * a.gamma_r
+        let mut theta_r_rate = DVector::zeros(self.params_r);
+        if let Some(a) = &self.adaptive {
+            // W_Rᵀ(e_Ω + c₂e_R) γ_R.
+            let e = att.error.e_omega + att.error.e_r * a.c2;
+            tr_mat_vec3(wr, &e, theta_r_rate.as_mut_slice());
+            theta_r_rate.apply(|v| *v *= a.gamma_r);
+        }
+        // The translational command's θ̄̇_x, moved out (its e_x, e_v stay for the
+        // diagnostics).
+        let theta_x_rate = match trans.as_mut() {
+            Some(tc) if self.adaptive.is_some() => {
+                std::mem::replace(&mut tc.theta_rate, DVector::zeros(0))
             }
-            None => DVector::zeros(self.params_r),
-        };
-        let theta_x_rate = match &trans {
-            Some(tc) if self.adaptive.is_some() => tc.theta_rate.clone(),
             _ => DVector::zeros(self.params_x),
         };
         Ok(LawOutput {
@@ -302,15 +308,42 @@ impl ControlLaw for GeometricController {
     }
 
     fn advance(&self, own: &GeometricState, rate: &GeometricRate, dt: f64) -> GeometricState {
-        let theta_x = &own.theta_x + &rate.theta_x * dt;
-        let theta_x = match &self.adaptive {
-            Some(a) => project_onto_ball(theta_x, a.x.bound),
-            None => theta_x,
+        let mut next = GeometricState {
+            theta_x: DVector::zeros(own.theta_x.len()),
+            theta_r: DVector::zeros(own.theta_r.len()),
+            phase: 0,
         };
-        GeometricState {
-            theta_x,
-            theta_r: &own.theta_r + &rate.theta_r * dt,
-            phase: rate.phase,
+        self.advance_into(own, rate, dt, &mut next);
+        next
+    }
+
+    fn advance_into(
+        &self,
+        own: &GeometricState,
+        rate: &GeometricRate,
+        dt: f64,
+        next: &mut GeometricState,
+    ) {
+        euler_step(&own.theta_x, &rate.theta_x, dt, &mut next.theta_x);
+        if let Some(a) = &self.adaptive {
+            project_onto_ball_in_place(&mut next.theta_x, a.x.bound);
         }
+        euler_step(&own.theta_r, &rate.theta_r, dt, &mut next.theta_r);
+        next.phase = rate.phase;
+    }
+}
+
+/// θ + θ̇ dt component by component into `next` (resized when its length differs).
+fn euler_step(theta: &DVector<f64>, rate: &DVector<f64>, dt: f64, next: &mut DVector<f64>) {
+    assert_eq!(
+        theta.len(),
+        rate.len(),
+        "an estimate and its rate differ in length"
+    );
+    if next.len() != theta.len() {
+        *next = DVector::zeros(theta.len());
+    }
+    for ((n, t), r) in next.iter_mut().zip(theta.iter()).zip(rate.iter()) {
+        *n = t + r * dt;
     }
 }

@@ -82,6 +82,25 @@ pub fn mat_vec3(a: &DMatrix<f64>, x: &[f64]) -> Vec3 {
     Vec3::from(few_rows_array::<3>(a, x))
 }
 
+/// y = Aᵀ v for an A of three rows (the Ch. 2 regressors W, 3 × P: Wᵀ maps a force or
+/// moment error to the P parameters) into `y`, in the order of nalgebra's
+/// `A.transpose() * v`: yⱼ = A₀ⱼv₀, then += A₁ⱼv₁, += A₂ⱼv₂ (row i of A is column i of
+/// Aᵀ). Without the transposed copy and the result that product allocates.
+pub fn tr_mat_vec3(a: &DMatrix<f64>, v: &Vec3, y: &mut [f64]) {
+    let (n, m) = a.shape();
+    assert!(
+        n == 3 && m == y.len(),
+        "tr_mat_vec3: A is {n}×{m}, y has {} rows",
+        y.len()
+    );
+    for (yj, column) in y.iter_mut().zip(a.as_slice().chunks_exact(3)) {
+        let mut s = column[0] * v[0];
+        s += column[1] * v[1];
+        s += column[2] * v[2];
+        *yj = s;
+    }
+}
+
 /// A x for an A of N rows (N known when compiling, so every column's N multiply-adds are
 /// unrolled and y is held in registers across the columns), in nalgebra's order:
 /// y = A₀x₀, then y += Aⱼxⱼ. m ≥ 1 (checked by the caller).
@@ -171,6 +190,15 @@ mod tests {
             prop_assert_eq!(bits(&DVector::from_vec(y)), bits(&(&a * &x)));
             if n == 3 {
                 let v = mat_vec3(&a, x.as_slice());
+                if m >= 1 {
+                    // Aᵀ times a 3-vector, against nalgebra's product with the transpose
+                    // (the first three entries of x as the vector).
+                    let w = Vec3::new(x[0], x[m.min(2) / 2], x[m - 1]);
+                    let mut y = vec![f64::NAN; m];
+                    tr_mat_vec3(&a, &w, &mut y);
+                    let expected = a.transpose() * DVector::from_column_slice(w.as_slice());
+                    prop_assert_eq!(bits(&DVector::from_vec(y)), bits(&expected));
+                }
                 prop_assert_eq!(bits(&DVector::from_column_slice(v.as_slice())), bits(&(&a * &x)));
             }
         }

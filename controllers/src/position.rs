@@ -28,6 +28,7 @@ use slung_models::GRAVITY;
 use slung_plant::RigidBodyState;
 
 use crate::attitude_command::Jet;
+use crate::mat_vec::{mat_vec3, tr_mat_vec3};
 use crate::reference::PositionSample;
 use crate::Gain;
 
@@ -64,26 +65,36 @@ const ON_THE_BOUNDARY: f64 = 1.0 - 1e-12;
 /// in Ȧ, Ä and Ω_d, from round-off (docs/crossval.md §2, measured in session 12).
 pub fn projected_rate(
     theta: &DVector<f64>,
-    y: &DVector<f64>,
+    mut y: DVector<f64>,
     gamma: f64,
     bound: f64,
 ) -> (DVector<f64>, bool) {
     let nt = theta.norm();
-    if nt < bound * ON_THE_BOUNDARY || theta.dot(y) <= 0.0 || nt == 0.0 {
-        (y * gamma, false)
+    if nt < bound * ON_THE_BOUNDARY || theta.dot(&y) <= 0.0 || nt == 0.0 {
+        y.apply(|v| *v *= gamma);
+        (y, false)
     } else {
         let u = theta / nt;
-        ((y - &u * u.dot(y)) * gamma, true)
+        let along = u.dot(&y);
+        for (v, uk) in y.iter_mut().zip(u.iter()) {
+            *v = (*v - uk * along) * gamma;
+        }
+        (y, true)
     }
 }
 
 /// θ̄ scaled back onto the ball ‖θ̄‖ ≤ B_θ after an explicit Euler step.
-pub fn project_onto_ball(theta: DVector<f64>, bound: f64) -> DVector<f64> {
+pub fn project_onto_ball(mut theta: DVector<f64>, bound: f64) -> DVector<f64> {
+    project_onto_ball_in_place(&mut theta, bound);
+    theta
+}
+
+/// [`project_onto_ball`] in place.
+pub fn project_onto_ball_in_place(theta: &mut DVector<f64>, bound: f64) {
     let n = theta.norm();
     if n > bound && n > 0.0 {
-        theta * (bound / n)
-    } else {
-        theta
+        let s = bound / n;
+        theta.apply(|v| *v *= s);
     }
 }
 
@@ -114,10 +125,9 @@ pub fn translational_command(
     body: &RigidBodyState,
 ) -> TranslationalCommand {
     let e3 = Vec3::z();
-    let to3 = |v: DVector<f64>| Vec3::new(v[0], v[1], v[2]);
     let e_x = body.x - reference.x;
     let e_v = body.v - reference.v;
-    let w_theta = to3(w * theta);
+    let w_theta = mat_vec3(w, theta.as_slice());
     let a0 = -gains.k_x.apply(&e_x) - gains.k_v.apply(&e_v) - w_theta - e3 * (mass * GRAVITY)
         + reference.a * mass;
     let b3: Vec3 = body.r.column(2).into();
@@ -126,14 +136,17 @@ pub fn translational_command(
     let x_ddot = e3 * GRAVITY - b3 * (f / mass) + w_theta / mass;
     let e_v_dot = x_ddot - reference.a;
     let p = theta.len();
+    // Wᵀ v as a new P-vector (no transposed copy of W).
+    let w_tr = |v: Vec3| {
+        let mut y = DVector::<f64>::zeros(p);
+        tr_mat_vec3(w, &v, y.as_mut_slice());
+        y
+    };
     let (theta_rate, projecting) = match adaptive {
-        Some(law) => {
-            let y = w.transpose() * DVector::from_column_slice((e_v + e_x * law.c1).as_slice());
-            projected_rate(theta, &y, law.gamma, law.bound)
-        }
+        Some(law) => projected_rate(theta, w_tr(e_v + e_x * law.c1), law.gamma, law.bound),
         None => (DVector::zeros(p), false),
     };
-    let w_theta_dot = to3(w * &theta_rate);
+    let w_theta_dot = mat_vec3(w, theta_rate.as_slice());
     let jerk = reference.jerk.unwrap_or_else(Vec3::zeros);
     let snap = reference.snap.unwrap_or_else(Vec3::zeros);
     let a1 = -gains.k_x.apply(&e_v) - gains.k_v.apply(&e_v_dot) - w_theta_dot + jerk * mass;
@@ -142,13 +155,16 @@ pub fn translational_command(
     let e_v_ddot = x_dddot - jerk;
     let w_theta_ddot = match adaptive {
         Some(law) => {
-            let y = w.transpose() * DVector::from_column_slice((e_v_dot + e_v * law.c1).as_slice());
-            let mut td = y * law.gamma;
+            let mut td = w_tr(e_v_dot + e_v * law.c1);
+            td.apply(|v| *v *= law.gamma);
             if projecting {
                 let u = theta / theta.norm();
-                td -= &u * u.dot(&td);
+                let along = u.dot(&td);
+                for (v, uk) in td.iter_mut().zip(u.iter()) {
+                    *v -= uk * along;
+                }
             }
-            to3(w * td)
+            mat_vec3(w, td.as_slice())
         }
         None => Vec3::zeros(),
     };
@@ -170,11 +186,11 @@ mod tests {
     fn projection_keeps_the_estimate_on_the_ball() {
         let theta = DVector::from_vec(vec![3.0, 4.0, 0.0]);
         let y = DVector::from_vec(vec![1.0, 1.0, 1.0]);
-        let (r, active) = projected_rate(&theta, &y, 2.0, 5.0);
+        let (r, active) = projected_rate(&theta, y.clone(), 2.0, 5.0);
         assert!(active);
         assert!(r.dot(&theta).abs() < 1e-12);
         // Pointing inward: unprojected.
-        let (r2, a2) = projected_rate(&theta, &(-&y), 2.0, 5.0);
+        let (r2, a2) = projected_rate(&theta, -&y, 2.0, 5.0);
         assert!(!a2);
         assert!((r2 + &y * 2.0).norm() < 1e-15);
         assert!((project_onto_ball(theta * 2.0, 5.0).norm() - 5.0).abs() < 1e-12);
@@ -195,7 +211,7 @@ mod tests {
             } else {
                 outside += 1;
             }
-            let (rate, active) = projected_rate(&theta, &y, 1.0, 0.5);
+            let (rate, active) = projected_rate(&theta, y.clone(), 1.0, 0.5);
             if theta.dot(&y) > 0.0 {
                 assert!(active, "{theta}");
                 assert!(rate.dot(&theta).abs() < 1e-15, "{theta}");
@@ -205,7 +221,7 @@ mod tests {
         assert!(inside > 100 && outside > 100, "{inside} {outside}");
         // Inside by more than the tolerance: not on the boundary.
         let theta = DVector::from_vec(vec![0.0, 0.0, 0.5 * (1.0 - 1e-9)]);
-        assert!(!projected_rate(&theta, &y, 1.0, 0.5).1);
+        assert!(!projected_rate(&theta, y, 1.0, 0.5).1);
     }
 
     #[test]
