@@ -39,7 +39,7 @@ use slung_plant::{Input, State};
 use crate::attitude::{attitude_moment, AttitudeGains, Feedforward};
 use crate::attitude_command::{attitude_from_thrust, Jet};
 use crate::cable_gains::{block_gain, CableGains, LinkBlock, LqrWeights};
-use crate::gain_design::{is_hurwitz, lyapunov, spectral_abscissa, DesignError};
+use crate::gain_design::{is_hurwitz, spectral_abscissa, DesignError, LyapunovSolver};
 use crate::geometric::heading_jet;
 use crate::law::{ControlLaw, LawOutput};
 use crate::linearization::CableLinearization;
@@ -104,10 +104,14 @@ impl PositionIntegral {
     /// K_z acts on (the first three) are kept: the others are integrators that feed
     /// nothing back, zero eigenvalues of no consequence.
     pub fn augmented_loop(&self, lin: &CableLinearization, gains: &CableGains) -> DMatrix<f64> {
-        let a = gains.closed_loop(lin);
+        self.augmented_loop_of(lin, &gains.closed_loop(lin))
+    }
+
+    /// [`PositionIntegral::augmented_loop`] around the closed loop 𝔸 = `a`.
+    fn augmented_loop_of(&self, lin: &CableLinearization, a: &DMatrix<f64>) -> DMatrix<f64> {
         let n = a.nrows();
         let mut m = DMatrix::<f64>::zeros(n + 3, n + 3);
-        m.view_mut((0, 0), (n, n)).copy_from(&a);
+        m.view_mut((0, 0), (n, n)).copy_from(a);
         let inj = -(lin.force_input() * &lin.b * self.k_z.columns(0, 3));
         m.view_mut((0, n), (n, 3)).copy_from(&inj);
         m.view_mut((n, 0), (3, n)).copy_from(&self.pb_t.rows(0, 3));
@@ -124,15 +128,20 @@ impl PositionIntegral {
         gains: &CableGains,
         k_z: f64,
     ) -> Result<f64, DesignError> {
+        Self::best_position_weight_on(&ClosedLoop::new(lin, gains)?, lin, k_z)
+    }
+
+    /// [`PositionIntegral::best_position_weight`] on a closed loop already checked and
+    /// factorised: its sixty-odd designs differ only in Q.
+    fn best_position_weight_on(
+        closed: &ClosedLoop,
+        lin: &CableLinearization,
+        k_z: f64,
+    ) -> Result<f64, DesignError> {
         let rate = |log_q: f64| -> Result<f64, DesignError> {
-            let i = Self::design(
-                lin,
-                gains,
-                k_z,
-                1.0,
-                Some(Self::weighted_q(lin.n, 10f64.powf(log_q))),
-            )?;
-            Ok(-spectral_abscissa(&i.augmented_loop(lin, gains)))
+            let q = Self::weighted_q(lin.n, 10f64.powf(log_q));
+            let i = Self::design_on(closed, lin, k_z, 1.0, q)?;
+            Ok(-spectral_abscissa(&i.augmented_loop_of(lin, &closed.a)))
         };
         // The grid's 31 designs are independent: over the cores (rayon keeps their
         // order), then the first best and the first error exactly as one after another.
@@ -186,18 +195,23 @@ impl PositionIntegral {
         sigma: f64,
         q: Option<DMatrix<f64>>,
     ) -> Result<Self, DesignError> {
-        let a = gains.closed_loop(lin);
-        if !is_hurwitz(&a) {
-            return Err(DesignError::NotStabilizable(format!(
-                "the closed loop 𝔸 is not Hurwitz (max Re λ = {:.4}); no P exists",
-                spectral_abscissa(&a)
-            )));
-        }
+        let closed = ClosedLoop::new(lin, gains)?;
         let q = match q {
             Some(q) => q,
-            None => Self::weighted_q(lin.n, Self::best_position_weight(lin, gains, k_z)?),
+            None => Self::weighted_q(lin.n, Self::best_position_weight_on(&closed, lin, k_z)?),
         };
-        let p = lyapunov(&a, &q)?;
+        Self::design_on(&closed, lin, k_z, sigma, q)
+    }
+
+    /// [`PositionIntegral::design`] with Q given, on `closed`.
+    fn design_on(
+        closed: &ClosedLoop,
+        lin: &CableLinearization,
+        k_z: f64,
+        sigma: f64,
+        q: DMatrix<f64>,
+    ) -> Result<Self, DesignError> {
+        let p = closed.lyapunov.solve(&q)?;
         let pb_t = (&p * lin.force_input()).transpose();
         Ok(Self {
             k_z: block_gain(k_z, &vec![0.0; lin.n], LinkBlock::Printed),
@@ -207,6 +221,29 @@ impl PositionIntegral {
             pb_t,
             anti_windup: true,
         })
+    }
+}
+
+/// The closed loop 𝔸 of K_x, K_ẋ on a cable's linearisation, checked Hurwitz (else no P
+/// exists) and with its Schur form for the Lyapunov solves of every Q tried.
+struct ClosedLoop {
+    /// 𝔸.
+    a: DMatrix<f64>,
+    /// 𝔸ᵀP + P𝔸 = −Q for any Q.
+    lyapunov: LyapunovSolver,
+}
+
+impl ClosedLoop {
+    fn new(lin: &CableLinearization, gains: &CableGains) -> Result<Self, DesignError> {
+        let a = gains.closed_loop(lin);
+        if !is_hurwitz(&a) {
+            return Err(DesignError::NotStabilizable(format!(
+                "the closed loop 𝔸 is not Hurwitz (max Re λ = {:.4}); no P exists",
+                spectral_abscissa(&a)
+            )));
+        }
+        let lyapunov = LyapunovSolver::new(&a)?;
+        Ok(Self { a, lyapunov })
     }
 }
 

@@ -31,23 +31,71 @@ pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, Desi
     }
     check_finite(a, "A")?;
     check_finite(q, "Q")?;
-    if n == 0 {
-        return Ok(DMatrix::zeros(0, 0));
+    LyapunovSolver::new(a)?.solve(q)
+}
+
+/// AᵀP + PA = −Q for one A and many Q: A's real Schur form, the O(N³) part of
+/// [`lyapunov`], found once (the Ch. 3 integral's design solves it for some sixty Q on
+/// one closed loop). Each [`LyapunovSolver::solve`] is [`lyapunov`]'s, to the bit.
+#[derive(Clone, Debug)]
+pub struct LyapunovSolver {
+    /// U of A = U T Uᵀ.
+    u: DMatrix<f64>,
+    /// T, quasi-upper-triangular.
+    t: DMatrix<f64>,
+}
+
+impl LyapunovSolver {
+    /// The Schur form of `a` (square, finite).
+    pub fn new(a: &DMatrix<f64>) -> Result<Self, DesignError> {
+        let n = a.nrows();
+        if a.ncols() != n {
+            return Err(DesignError::Dimension(format!(
+                "A is {}×{}; it must be N×N",
+                a.nrows(),
+                a.ncols()
+            )));
+        }
+        check_finite(a, "A")?;
+        if n == 0 {
+            return Ok(Self {
+                u: DMatrix::zeros(0, 0),
+                t: DMatrix::zeros(0, 0),
+            });
+        }
+        // Bounded, as every Schur form here (`super::bounded_schur`): nalgebra's unbounded
+        // iteration can run forever.
+        let (u, t) = super::bounded_schur(a.clone())
+            .ok_or_else(|| {
+                DesignError::NoConvergence(format!(
+                    "the Schur form of the {n}×{n} A: not within {} QR sweeps",
+                    super::SCHUR_SWEEPS_PER_DIMENSION * n
+                ))
+            })?
+            .unpack();
+        Ok(Self { u, t })
     }
-    // Bounded, as every Schur form here (`super::bounded_schur`): nalgebra's unbounded
-    // iteration can run forever.
-    let (u, t) = super::bounded_schur(a.clone())
-        .ok_or_else(|| {
-            DesignError::NoConvergence(format!(
-                "the Schur form of the {n}×{n} A: not within {} QR sweeps",
-                super::SCHUR_SWEEPS_PER_DIMENSION * n
-            ))
-        })?
-        .unpack();
-    let c = -(u.transpose() * q * &u);
-    let y = sylvester_quasi_triangular(&t, &c)?;
-    let p = &u * y * u.transpose();
-    Ok((&p + p.transpose()) * 0.5)
+
+    /// The P with AᵀP + PA = −Q for this A (Q symmetric, N×N), symmetrised exactly.
+    pub fn solve(&self, q: &DMatrix<f64>) -> Result<DMatrix<f64>, DesignError> {
+        let n = self.t.nrows();
+        if q.nrows() != n || q.ncols() != n {
+            return Err(DesignError::Dimension(format!(
+                "A is {n}×{n}, Q is {}×{}; both must be N×N",
+                q.nrows(),
+                q.ncols()
+            )));
+        }
+        check_finite(q, "Q")?;
+        if n == 0 {
+            return Ok(DMatrix::zeros(0, 0));
+        }
+        let u = &self.u;
+        let c = -(u.transpose() * q * u);
+        let y = sylvester_quasi_triangular(&self.t, &c)?;
+        let p = u * y * u.transpose();
+        Ok((&p + p.transpose()) * 0.5)
+    }
 }
 
 /// ‖AᵀP + PA + Q‖_F: the residual of a Lyapunov solution.
@@ -158,6 +206,42 @@ mod tests {
         let q = DMatrix::identity(2, 2);
         let p = lyapunov(&a, &q).unwrap();
         assert!(lyapunov_residual(&a, &p, &q) < 1e-12);
+    }
+
+    /// One factorisation serves every Q: each solution has a round-off residual, is
+    /// symmetric and positive definite (A Hurwitz, Q positive definite); a Q of another
+    /// size is refused.
+    #[test]
+    fn one_schur_form_solves_many_q() {
+        let a = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                -1.0, 2.0, 0.0, 0.5, //
+                -2.0, -0.3, 1.0, 0.0, //
+                0.0, 0.0, -0.7, 3.0, //
+                0.1, 0.0, -3.0, -0.2,
+            ],
+        );
+        let solver = LyapunovSolver::new(&a).unwrap();
+        for k in 0..5 {
+            let w = 10f64.powi(k - 2);
+            let mut q = DMatrix::identity(4, 4);
+            q[(0, 0)] = w;
+            q[(1, 2)] = 0.1;
+            q[(2, 1)] = 0.1;
+            let p = solver.solve(&q).unwrap();
+            assert!(lyapunov_residual(&a, &p, &q) < 1e-12 * (1.0 + w), "w = {w}");
+            assert_eq!(p, p.transpose());
+            assert!(
+                p.clone().cholesky().is_some(),
+                "w = {w}: P not positive definite"
+            );
+        }
+        assert!(matches!(
+            solver.solve(&DMatrix::identity(3, 3)),
+            Err(DesignError::Dimension(_))
+        ));
     }
 
     #[test]

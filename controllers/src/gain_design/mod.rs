@@ -13,7 +13,7 @@ pub use controllability::{
     controllability_matrix, kalman_rank, pbh_matrix, pbh_test, pbh_test_second_order,
     Controllability, PbhEigenvalue,
 };
-pub use lyapunov::{lyapunov, lyapunov_residual, sylvester_quasi_triangular};
+pub use lyapunov::{lyapunov, lyapunov_residual, sylvester_quasi_triangular, LyapunovSolver};
 pub use riccati::{
     care, care_residual, lqr, lqr_with_pbh, Lqr, RiccatiOptions, STABILISABILITY_TOLERANCE,
 };
