@@ -19,9 +19,7 @@ fn bits(row: &[f64]) -> Vec<u64> {
 fn check(name: &str, read_every: usize) {
     let path = Path::new(ROOT).join("scenarios").join(name);
     let scenario = slung_harness::load_scenario(&path).expect("the scenario loads");
-    let mut plant = scenario
-        .build_plant(PlantKind::Analytic)
-        .expect("a plant");
+    let mut plant = scenario.build_plant(PlantKind::Analytic).expect("a plant");
     let mut controller = scenario.controller();
     let dt = scenario.grid().control_step;
     let mut inputs = vec![Input::zero(); plant.model().vehicle_count()];
