@@ -49,6 +49,7 @@ use crate::law::{ControlLaw, LawOutput};
 use crate::mat_vec::mat_vec_into;
 use crate::reference::{FixedHeading, HeadingReference};
 use crate::saturation::{advance_integral_into, sat};
+use crate::scratch::carve;
 use crate::{AssemblyDiagnostics, VehicleDiagnostics};
 use crate::{ControlError, Gain};
 
@@ -312,20 +313,10 @@ impl ControlLaw for PayloadAssemblyController {
         // sum and difference allocated its own): [𝐱 | 𝐱̇ | 𝐱̈] side by side, so z₁ = (𝐱, 𝐱̇)
         // and ż₁ = (𝐱̇, 𝐱̈) are slices of it; then 𝐱⃛, two D-vectors of products, and the
         // 3n-vectors. The vectors the rate keeps are its own.
-        let mut scratch = vec![0.0; 6 * d + 10 * m];
-        let (jets, rest) = scratch.split_at_mut(3 * d);
-        let (x_ddd, rest) = rest.split_at_mut(d);
-        let (prod_d, rest) = rest.split_at_mut(d);
-        let (prod_d2, rest) = rest.split_at_mut(d);
-        let (sat_e, rest) = rest.split_at_mut(m);
-        let (mask, rest) = rest.split_at_mut(m);
-        let (e_ddot, rest) = rest.split_at_mut(m);
-        let (pd, rest) = rest.split_at_mut(m);
-        let (prod_m, rest) = rest.split_at_mut(m);
-        let (forces, rest) = rest.split_at_mut(m);
-        let (sat1, rest) = rest.split_at_mut(m);
-        let (sat2, rest) = rest.split_at_mut(m);
-        let (f_dot, _) = rest.split_at_mut(n);
+        let lengths = [3 * d, d, d, d, m, m, m, m, m, m, m, m, n];
+        let mut scratch = vec![0.0; lengths.iter().sum()];
+        let [jets, x_ddd, prod_d, prod_d2, sat_e, mask, e_ddot, pd, prod_m, forces, sat1, sat2, f_dot] =
+            carve(&mut scratch, lengths);
         {
             let (x, rest) = jets.split_at_mut(d);
             self.lin
@@ -380,10 +371,7 @@ impl ControlLaw for PayloadAssemblyController {
             .map(|c| c.r.column(2).into())
             .collect();
         let mut vectors = vec![Vec3::zeros(); 5 * n];
-        let (b3_dot, rest3) = vectors.split_at_mut(n);
-        let (a0, rest3) = rest3.split_at_mut(n);
-        let (a1, rest3) = rest3.split_at_mut(n);
-        let (du, du_other) = rest3.split_at_mut(n);
+        let [b3_dot, a0, a1, du, du_other] = carve(&mut vectors, [n; 5]);
         for (bd, c) in b3_dot.iter_mut().zip(&measured.carriers) {
             *bd = c.r * c.omega.cross(&e3);
         }
@@ -461,17 +449,6 @@ impl ControlLaw for PayloadAssemblyController {
         for ((s, e), k) in sat2.iter_mut().zip(e_ddot.iter()).zip(mask.iter()) {
             *s = e * k;
         }
-        let sample = match self.prediction {
-            AssemblyPrediction::LinearModel => None,
-            AssemblyPrediction::MomentumResidual { .. } => Some(ResidualSample {
-                t,
-                x_dot: DVector::from_column_slice(xd_slice),
-                minv_g_x,
-                f: f.clone(),
-                b3: b3.clone(),
-                minv_d_hat,
-            }),
-        };
         let gains = AttitudeGains {
             k_r: self.attitude.k_r,
             k_omega: self.attitude.k_omega,
@@ -514,6 +491,18 @@ impl ControlLaw for PayloadAssemblyController {
                 f: f[i],
             });
         }
+        // This step's sample for the next one's residual, from the vectors themselves.
+        let sample = match self.prediction {
+            AssemblyPrediction::LinearModel => None,
+            AssemblyPrediction::MomentumResidual { .. } => Some(ResidualSample {
+                t,
+                x_dot: DVector::from_column_slice(xd_slice),
+                minv_g_x,
+                f,
+                b3,
+                minv_d_hat,
+            }),
+        };
 
         let pl = &measured.payload;
         let psi0 = match self.lin.free_axis {

@@ -46,6 +46,7 @@ use crate::linearization::CableLinearization;
 use crate::mat_vec::{mat_vec3, mat_vec_into};
 use crate::reference::{FixedHeading, HeadingReference};
 use crate::saturation::{advance_integral_into, sat};
+use crate::scratch::carve;
 use crate::Diagnostics;
 use crate::{ControlError, Gain};
 
@@ -488,13 +489,8 @@ impl ControlLaw for FlexibleCableController {
         // so z₁ = (𝐱, 𝐱̇) and its derivative (𝐱̇, 𝐱̈) are slices of it, then
         // sat_σ(e_𝐱), its mask, 𝐆·, the right-hand sides, 𝐱⃛ and the saturated rates.
         let mut scratch = vec![0.0; 10 * d];
-        let (jets, rest) = scratch.split_at_mut(3 * d);
-        let (sat_e, rest) = rest.split_at_mut(d);
-        let (sat_mask, rest) = rest.split_at_mut(d);
-        let (g_x, rest) = rest.split_at_mut(d);
-        let (rhs, rest) = rest.split_at_mut(d);
-        let (xb_dddot, rest) = rest.split_at_mut(d);
-        let (sat_dot, sat_ddot) = rest.split_at_mut(d);
+        let [jets, sat_e, sat_mask, g_x, rhs, xb_dddot, sat_dot, sat_ddot] =
+            carve(&mut scratch, [3 * d, d, d, d, d, d, d, d]);
         self.lin
             .coordinates_into(measured, &self.x_d, &mut jets[..2 * d]);
 

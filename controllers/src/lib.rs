@@ -45,6 +45,7 @@ mod open_loop;
 pub mod position;
 pub mod reference;
 mod saturation;
+mod scratch;
 mod second_order;
 pub mod stability;
 

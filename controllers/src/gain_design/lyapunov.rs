@@ -19,18 +19,6 @@ use super::{check_finite, DesignError};
 /// eigenvalues of A sum to zero; it is symmetric, and positive definite when A is
 /// Hurwitz and Q positive definite. The returned P is symmetrised exactly.
 pub fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, DesignError> {
-    let n = a.nrows();
-    if a.ncols() != n || q.nrows() != n || q.ncols() != n {
-        return Err(DesignError::Dimension(format!(
-            "A is {}×{}, Q is {}×{}; both must be N×N",
-            a.nrows(),
-            a.ncols(),
-            q.nrows(),
-            q.ncols()
-        )));
-    }
-    check_finite(a, "A")?;
-    check_finite(q, "Q")?;
     LyapunovSolver::new(a)?.solve(q)
 }
 
