@@ -538,21 +538,6 @@ impl ControlLaw for PayloadAssemblyController {
         })
     }
 
-    fn advance(
-        &self,
-        own: &AssemblyControllerState,
-        rate: &AssemblyControllerState,
-        dt: f64,
-    ) -> AssemblyControllerState {
-        let mut next = AssemblyControllerState {
-            e_u: DVector::zeros(own.e_u.len()),
-            e_i: Vec::new(),
-            sample: None,
-        };
-        self.advance_into(own, rate, dt, &mut next);
-        next
-    }
-
     fn advance_into(
         &self,
         own: &AssemblyControllerState,

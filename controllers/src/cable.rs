@@ -620,16 +620,6 @@ impl ControlLaw for FlexibleCableController {
         })
     }
 
-    fn advance(&self, own: &CableState, rate: &CableState, dt: f64) -> CableState {
-        let mut next = CableState {
-            e_x: DVector::zeros(own.e_x.len()),
-            e_i: Vec3::zeros(),
-            momentum: None,
-        };
-        self.advance_into(own, rate, dt, &mut next);
-        next
-    }
-
     fn advance_into(&self, own: &CableState, rate: &CableState, dt: f64, next: &mut CableState) {
         let anti_windup = self.integral.as_ref().filter(|i| i.anti_windup);
         let sigma = anti_windup.map(|i| i.sigma);

@@ -307,16 +307,6 @@ impl ControlLaw for GeometricController {
         }
     }
 
-    fn advance(&self, own: &GeometricState, rate: &GeometricRate, dt: f64) -> GeometricState {
-        let mut next = GeometricState {
-            theta_x: DVector::zeros(own.theta_x.len()),
-            theta_r: DVector::zeros(own.theta_r.len()),
-            phase: 0,
-        };
-        self.advance_into(own, rate, dt, &mut next);
-        next
-    }
-
     fn advance_into(
         &self,
         own: &GeometricState,

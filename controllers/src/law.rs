@@ -105,14 +105,20 @@ pub trait ControlLaw {
         measured: &Self::Measured,
     ) -> Result<LawOutput<Self::Rate, Self::Diagnostics>, ControlError>;
 
-    /// ζ advanced by `dt` with the rate `rate` (explicit Euler plus any projection).
-    fn advance(&self, own: &Self::Own, rate: &Self::Rate, dt: f64) -> Self::Own;
+    /// ζ advanced by `dt` with the rate `rate` (explicit Euler plus any projection),
+    /// written into `next`: an own state no longer needed, whose storage the law reuses
+    /// ([`Integrated`] passes the one of two steps ago, so a step allocates nothing for
+    /// it). Every part of `next` is overwritten.
+    fn advance_into(&self, own: &Self::Own, rate: &Self::Rate, dt: f64, next: &mut Self::Own);
 
-    /// [`advance`](Self::advance) into `next`, an own state no longer needed whose
-    /// storage a law may reuse ([`Integrated`] passes the one of two steps ago); the
-    /// same ζ as `advance`. The default replaces `next`.
-    fn advance_into(&self, own: &Self::Own, rate: &Self::Rate, dt: f64, next: &mut Self::Own) {
-        *next = self.advance(own, rate, dt);
+    /// ζ advanced by `dt` with the rate `rate`, as a new own state ([`advance_into`]
+    /// into a blank one).
+    ///
+    /// [`advance_into`]: Self::advance_into
+    fn advance(&self, own: &Self::Own, rate: &Self::Rate, dt: f64) -> Self::Own {
+        let mut next = self.initial_state();
+        self.advance_into(own, rate, dt, &mut next);
+        next
     }
 
     /// The error of this law at time `t`: it is reported under the law's name.
