@@ -341,9 +341,7 @@ impl ControlLaw for PayloadAssemblyController {
         };
         // 𝐌⁻¹𝐁 δu for per-vehicle forces δu, into `y` (`stacked` holds δu stacked).
         let minv_b = |du: &[Vec3], stacked: &mut [f64], y: &mut [f64]| {
-            for (s, f) in stacked.chunks_exact_mut(3).zip(du) {
-                s.copy_from_slice(f.as_slice());
-            }
+            AssemblyLinearization::stack_forces_into(du, stacked);
             mat_vec_into(&self.minv_b, stacked, y);
         };
 

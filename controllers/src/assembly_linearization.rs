@@ -456,12 +456,16 @@ impl AssemblyLinearization {
     /// The stacked δu ∈ ℝ³ⁿ of per-vehicle forces (the inverse of [`Self::vehicle_force`]).
     pub fn stacked_forces(forces: &[Vec3]) -> DVector<f64> {
         let mut u = DVector::<f64>::zeros(3 * forces.len());
-        for (i, f) in forces.iter().enumerate() {
-            u[3 * i] = f.x;
-            u[3 * i + 1] = f.y;
-            u[3 * i + 2] = f.z;
-        }
+        Self::stack_forces_into(forces, u.as_mut_slice());
         u
+    }
+
+    /// [`Self::stacked_forces`] into `u` (3n entries).
+    pub fn stack_forces_into(forces: &[Vec3], u: &mut [f64]) {
+        assert_eq!(u.len(), 3 * forces.len(), "stacked forces: 3n entries");
+        for (s, f) in u.chunks_exact_mut(3).zip(forces) {
+            s.copy_from_slice(f.as_slice());
+        }
     }
 }
 

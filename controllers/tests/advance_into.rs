@@ -13,8 +13,7 @@ mod common;
 use nalgebra::DVector;
 use slung_controllers::cable::MomentumSample;
 use slung_controllers::{
-    AssemblyAttitudeGains, AssemblyControllerState, AssemblyLqrScales, CableState, ControlLaw,
-    FlexibleCableController, GeometricController, PayloadAssemblyController, PayloadFreeAxis,
+    AssemblyControllerState, CableState, ControlLaw, FlexibleCableController, GeometricController,
     ResidualSample,
 };
 use slung_geometry::{exp_so3, Vec3};
@@ -98,15 +97,7 @@ fn the_cable_law_writes_all_of_its_own_state() {
 fn the_assembly_law_writes_all_of_its_own_state() {
     let model = assembly_models::rod();
     let x0_d = Vec3::new(0.3, -0.2, -0.4);
-    let law = PayloadAssemblyController::design(
-        &model,
-        PayloadFreeAxis::Axis(Vec3::x()),
-        x0_d,
-        &AssemblyLqrScales::default(),
-        AssemblyAttitudeGains::default(),
-        true,
-    )
-    .unwrap();
+    let law = assembly_models::rod_controller(x0_d, true);
     let moved = |t: f64, k: f64| {
         let mut s = AssemblyState::hanging(&model, Vec3::zeros());
         s.t = t;

@@ -4,7 +4,7 @@
 #[path = "common/assembly.rs"]
 mod assembly_models;
 
-use assembly_models::{rod, thesis_box};
+use assembly_models::{rod, rod_controller, thesis_box};
 use slung_analytic::assembly::{AssemblyAnalyticPlant, AssemblyOptions};
 use slung_controllers::AssemblyPrediction;
 use slung_controllers::{
@@ -170,16 +170,7 @@ fn rod_disturbance() -> AssemblyDisturbance {
 fn rod_run(integral: bool, prediction: AssemblyPrediction, seconds: f64) -> RodSummary {
     let model = rod();
     let x0_d = Vec3::new(0.0, 0.0, -1.0);
-    let law = PayloadAssemblyController::design(
-        &model,
-        PayloadFreeAxis::Axis(Vec3::x()),
-        x0_d,
-        &AssemblyLqrScales::default(),
-        AssemblyAttitudeGains::default(),
-        integral,
-    )
-    .unwrap();
-    let mut law = law;
+    let mut law = rod_controller(x0_d, integral);
     law.prediction = prediction;
     if let Some(i) = &law.integral {
         println!("rod integral: k_z = {:.4} 1/s, σ = {} N s", i.k_z, i.sigma);

@@ -2,7 +2,10 @@
 #![allow(dead_code)]
 
 use nalgebra::{DVector, Matrix3};
-use slung_controllers::AssemblyLinearization;
+use slung_controllers::{
+    AssemblyAttitudeGains, AssemblyLinearization, AssemblyLqrScales, PayloadAssemblyController,
+    PayloadFreeAxis,
+};
 use slung_geometry::{exp_so3, Vec3};
 use slung_models::{CableLink, Carrier, Payload, PayloadAssembly, Quadrotor};
 use slung_plant::{AssemblyState, CarrierState, LinkState, RigidBodyState};
@@ -141,6 +144,20 @@ pub fn rod() -> PayloadAssembly {
             })
             .collect(),
     }
+}
+
+/// The Ch. 4 controller of [`rod`] about `x0_d` (LQR with the default scales, the rod's
+/// own axis e₁ dropped), with the integral terms when `integral`.
+pub fn rod_controller(x0_d: Vec3, integral: bool) -> PayloadAssemblyController {
+    PayloadAssemblyController::design(
+        &rod(),
+        PayloadFreeAxis::Axis(Vec3::x()),
+        x0_d,
+        &AssemblyLqrScales::default(),
+        AssemblyAttitudeGains::default(),
+        integral,
+    )
+    .unwrap()
 }
 
 /// The state at chart coordinates z = (𝐱, 𝐱̇) of the *full* linearisation (three η₀
