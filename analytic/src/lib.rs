@@ -12,6 +12,7 @@ mod chain_dense;
 mod chain_joint_force;
 mod chain_tension;
 mod energy;
+mod lanes;
 mod lie_rk4;
 mod manifold_plant;
 mod rates;

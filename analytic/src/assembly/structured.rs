@@ -29,46 +29,63 @@
 use nalgebra::{Matrix3, Matrix6, Vector6};
 use slung_geometry::{hat, Vec3};
 use slung_models::GRAVITY;
-use slung_plant::AssemblyState;
+use slung_plant::{AssemblyState, LinkState};
 
 use super::prepared::{Flat, Prepared};
 use crate::chain_joint_force::{ChainEnd, JointForceSolver};
+use crate::lanes::{Lanes, Vec3Lanes};
 
-/// The model's constants of tension row k of a cable (rod k + 1, from point k to point
-/// k + 1), kept together so that a cable's rows are one slice (one bounds check, not one
-/// per array).
+/// The model's constants of tension row k of two cables side by side (rod k + 1, from
+/// point k to point k + 1), kept together so that a pair's rows are one slice (one bounds
+/// check, not one per array).
 #[derive(Clone, Copy, Debug, Default)]
 struct RowConstants {
     /// The diagonal −(1/m_above + 1/m_below) before elimination (the attachment's mass
     /// not counted: its acceleration is kinematic).
-    diag0: f64,
+    diag0: Lanes,
     /// 1/m of the point above (the vehicle for k = 0) and below (0 for the last rod,
     /// whose lower point is the attachment).
-    inv_above: f64,
-    inv_below: f64,
+    inv_above: Lanes,
+    inv_below: Lanes,
     /// l and 1/l of the rod.
-    length: f64,
-    inv_length: f64,
+    length: Lanes,
+    inv_length: Lanes,
 }
 
-/// Row k of a cable's tension system after the Thomas elimination.
+/// Row k of two cables' tension systems after the Thomas elimination.
 #[derive(Clone, Copy, Debug, Default)]
 struct EliminatedRow {
     /// 1/d of the eliminated diagonal.
-    inv_diag: f64,
+    inv_diag: Lanes,
     /// The super-diagonal (= the next row's sub-diagonal: the matrix is symmetric).
-    sup: f64,
+    sup: Lanes,
     /// The eliminated right-hand side, then the tension, N.
-    u: f64,
+    u: Lanes,
 }
 
-/// Scratch of the structured solve, flat over all links (allocated once).
+/// Two point-mass cables of one length whose tension systems are solved side by side,
+/// one per lane (`lanes.rs`: each lane is the bits of solving its cable alone). A cable
+/// with no partner of its length is paired with itself.
+#[derive(Clone, Debug)]
+struct CablePair {
+    /// The two vehicles (the same one twice for a cable paired with itself).
+    cables: [usize; 2],
+    /// The pair's rows in `rows` and `eliminated`: `first_row..first_row + links`.
+    first_row: usize,
+    links: usize,
+}
+
+/// Scratch of the structured solve (allocated once).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Structured {
+    pairs: Vec<CablePair>,
+    /// Per point-mass cable: its pair and lane.
+    lane_of: Vec<(usize, usize)>,
     rows: Vec<RowConstants>,
     eliminated: Vec<EliminatedRow>,
     /// Per vehicle: Ω₀×(Ω₀×ρᵢ), the centripetal part of äᵢ in the body frame (the
-    /// payload system and the back-substitution both need it).
+    /// payload system needs it), then, once the payload is solved, äᵢ itself (inertial;
+    /// the back-substitution's).
     centripetal: Vec<Vec3>,
     /// The payload with the last link masses m_i,nᵢ fixed at ρᵢ, as one rigid body about
     /// x₀ (body frame, constant): mass m₀ + Σm_i,nᵢ, first moment c = Σ m_i,nᵢ ρᵢ, inertia
@@ -83,53 +100,87 @@ pub(crate) struct Structured {
 
 impl Structured {
     pub fn new(p: &Prepared) -> Self {
-        let n = p.link_count();
-        Self {
-            rows: (0..n)
-                .map(|g| {
-                    // The point below link g is the one above link g + 1, except at the
-                    // attachment (its acceleration is kinematic).
-                    let last = p.offsets.contains(&(g + 1));
-                    let inv_below = if last { 0.0 } else { p.inv_mass_above[g + 1] };
-                    RowConstants {
-                        diag0: -(p.inv_mass_above[g] + inv_below),
-                        inv_above: p.inv_mass_above[g],
-                        inv_below,
-                        length: p.length[g],
-                        inv_length: p.inv_length[g],
-                    }
+        let carriers = &p.model.carriers;
+        let inertial: Vec<Option<JointForceSolver>> = carriers
+            .iter()
+            .map(|c| {
+                c.cable.iter().any(|l| l.inertia != 0.0).then(|| {
+                    let links: Vec<_> = c
+                        .cable
+                        .iter()
+                        .map(|l| (l.mass, l.length, l.inertia))
+                        .collect();
+                    JointForceSolver::new(c.quadrotor.mass, &links, ChainEnd::Attached)
                 })
-                .collect(),
-            eliminated: vec![EliminatedRow::default(); n],
-            centripetal: vec![Vec3::zeros(); p.model.carriers.len()],
-            rigid_mass: p.model.payload.mass + p.model.carriers.iter().map(last_mass).sum::<f64>(),
-            rigid_moment: p
-                .model
-                .carriers
-                .iter()
-                .map(|c| c.attachment * last_mass(c))
-                .sum(),
+            })
+            .collect();
+        // The model's constants of row k of cable i's tension system (link g = offset + k).
+        let row = |i: usize, k: usize| {
+            let g = p.offsets[i] + k;
+            // The point below link g is the one above link g + 1, except at the
+            // attachment (its acceleration is kinematic).
+            let last = k + 1 == carriers[i].cable.len();
+            let inv_below = if last { 0.0 } else { p.inv_mass_above[g + 1] };
+            [
+                -(p.inv_mass_above[g] + inv_below),
+                p.inv_mass_above[g],
+                inv_below,
+                p.length[g],
+                p.inv_length[g],
+            ]
+        };
+        // Pairs in model order: each point-mass cable with the next unpaired one of its
+        // length, or with itself.
+        let mut pairs = Vec::new();
+        let mut lane_of = vec![(usize::MAX, 0); carriers.len()];
+        let mut rows = Vec::new();
+        for i in 0..carriers.len() {
+            if inertial[i].is_some() || lane_of[i].0 != usize::MAX {
+                continue;
+            }
+            let links = carriers[i].cable.len();
+            let partner = (i + 1..carriers.len())
+                .find(|&j| {
+                    inertial[j].is_none()
+                        && lane_of[j].0 == usize::MAX
+                        && carriers[j].cable.len() == links
+                })
+                .unwrap_or(i);
+            lane_of[i] = (pairs.len(), 0);
+            if partner != i {
+                lane_of[partner] = (pairs.len(), 1);
+            }
+            pairs.push(CablePair {
+                cables: [i, partner],
+                first_row: rows.len(),
+                links,
+            });
+            rows.extend((0..links).map(|k| {
+                let (a, b) = (row(i, k), row(partner, k));
+                let lanes = |f: usize| Lanes::new(a[f], b[f]);
+                RowConstants {
+                    diag0: lanes(0),
+                    inv_above: lanes(1),
+                    inv_below: lanes(2),
+                    length: lanes(3),
+                    inv_length: lanes(4),
+                }
+            }));
+        }
+        Self {
+            pairs,
+            lane_of,
+            eliminated: vec![EliminatedRow::default(); rows.len()],
+            rows,
+            centripetal: vec![Vec3::zeros(); carriers.len()],
+            rigid_mass: p.model.payload.mass + carriers.iter().map(last_mass).sum::<f64>(),
+            rigid_moment: carriers.iter().map(|c| c.attachment * last_mass(c)).sum(),
             rigid_inertia: p.model.payload.inertia
-                - p.model
-                    .carriers
+                - carriers
                     .iter()
                     .map(|c| hat(&c.attachment) * hat(&c.attachment) * last_mass(c))
                     .sum::<Matrix3<f64>>(),
-            inertial: p
-                .model
-                .carriers
-                .iter()
-                .map(|c| {
-                    c.cable.iter().any(|l| l.inertia != 0.0).then(|| {
-                        let links: Vec<_> = c
-                            .cable
-                            .iter()
-                            .map(|l| (l.mass, l.length, l.inertia))
-                            .collect();
-                        JointForceSolver::new(c.quadrotor.mass, &links, ChainEnd::Attached)
-                    })
-                })
-                .collect(),
+            inertial,
         }
     }
 
@@ -153,10 +204,27 @@ impl Structured {
         );
         let inertial = &mut self.inertial[..vehicles];
         let centripetal_of = &mut self.centripetal[..vehicles];
+        let lane_of = &self.lane_of[..vehicles];
         let pay = &state.payload;
         let r0 = pay.r;
         let w0 = pay.omega;
         let g_body = r0.transpose() * ge3;
+
+        // Every point-mass cable's tension system, assembled and eliminated, two cables
+        // at a time.
+        for pair in &self.pairs {
+            let [a, b] = pair.cables;
+            let n = pair.links;
+            let rows = &self.rows[pair.first_row..pair.first_row + n];
+            let eliminated = &mut self.eliminated[pair.first_row..pair.first_row + n];
+            let cable_force = Vec3Lanes::new(&force[a], &force[b]);
+            eliminate(
+                [&carriers[a].links[..n], &carriers[b].links[..n]],
+                &cable_force,
+                rows,
+                eliminated,
+            );
+        }
 
         // The payload system in its body frame, unknowns a = R₀ᵀẍ₀ and Ω̇₀. The payload
         // with the point masses m_i,nᵢ at ρᵢ is one rigid body about x₀ (mass m̄, first
@@ -177,7 +245,6 @@ impl Structured {
         let mut rhs = Vector6::<f64>::zeros();
 
         for (i, carrier) in p.model.carriers.iter().enumerate() {
-            let off = offsets[i];
             let n = carrier.cable.len();
             let links = &carriers[i].links;
             let rho = carrier.attachment;
@@ -207,47 +274,12 @@ impl Structured {
                 ang += rho.cross(&f_b);
                 continue;
             }
-            let links = &links[..n];
-            let rows = &self.rows[off..off + n];
-            let eliminated = &mut self.eliminated[off..off + n];
-            // Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the
-            // attachment, whose acceleration is not an unknown of this system). The
-            // diagonal −(1/m_above + 1/m_below) is the model's (`diag0`); the
-            // super-diagonal q_k·q_k+1/m_below is the state's. Each row is assembled and
-            // Thomas-eliminated in one pass (sub-diagonal = sup of the row above); the
-            // right-hand side e_n of wᵢ is untouched by the elimination, so only its last
-            // entry is ever needed, and the back-substitution waits for q·äᵢ (below).
-            let (mut sup_above, mut inv_diag_above, mut u_above) = (0.0, 1.0, 0.0);
-            for k in 0..n {
-                let (q, row) = (links[k].q, &rows[k]);
-                let mut r = -row.length * links[k].omega.cross(&q).norm_squared();
-                let s_k = if k + 1 < n {
-                    q.dot(&links[k + 1].q) * row.inv_below
-                } else {
-                    // Gravity on the attachment side does not cancel: äᵢ is kinematic.
-                    r += q.z * GRAVITY;
-                    0.0
-                };
-                if k == 0 {
-                    r += q.dot(&force[i]) * row.inv_above;
-                }
-                // d_k = d_k⁰ − s_k−1²/d_k−1 and r_k − (s_k−1/d_k−1) r_k−1, with 1/d kept
-                // (one division a row, none on the back-substitution's chain, as in
-                // chain_tension.rs).
-                let d = row.diag0 - sup_above * sup_above * inv_diag_above;
-                let r = r - sup_above * inv_diag_above * u_above;
-                let inv_d = 1.0 / d;
-                eliminated[k] = EliminatedRow {
-                    inv_diag: inv_d,
-                    sup: s_k,
-                    u: r,
-                };
-                (sup_above, inv_diag_above, u_above) = (s_k, inv_d, r);
-            }
             // Last row: u_n = (A⁻¹rᵢ)_n = r̃_n/d_n and w_n = (A⁻¹e_n)_n = 1/d_n (r̃_n stays
             // for the back-substitution).
-            let w_last = eliminated[n - 1].inv_diag;
-            let u_last = eliminated[n - 1].u * w_last;
+            let (pair, lane) = lane_of[i];
+            let last = &self.eliminated[self.pairs[pair].first_row + n - 1];
+            let w_last = last.inv_diag.lane(lane);
+            let u_last = last.u.lane(lane) * w_last;
             // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
             // effective mass κᵢ along the last link (κᵢ = −w_n > 0) plus a force. In the
             // body frame, with äᵢ = a − ρ̂ᵢΩ̇₀ + Ω₀×(Ω₀×ρᵢ), its wrench about x₀ is
@@ -286,50 +318,143 @@ impl Structured {
         out.payload_angular_acceleration = w0_dot;
 
         // Back-substitution: tensions, point accelerations, link angular accelerations.
-        for (i, carrier) in p.model.carriers.iter().enumerate() {
-            let off = offsets[i];
-            let n = carrier.cable.len();
-            let links = &carriers[i].links;
-            let rho = carrier.attachment;
-            let att = r0 * (a_body - rho.cross(&w0_dot) + centripetal_of[i]);
-            if let Some(joints) = &mut inertial[i] {
-                joints.accelerations(links, &att, &mut out.link_omega_dot[off..off + n]);
-                continue;
+        // äᵢ = R₀(a − ρᵢ × Ω̇₀ + Ω₀×(Ω₀×ρᵢ)), inertial, in place of its centripetal part.
+        for (carrier, att) in p.model.carriers.iter().zip(centripetal_of.iter_mut()) {
+            *att = r0 * (a_body - carrier.attachment.cross(&w0_dot) + *att);
+        }
+        let attachment_acceleration = &*centripetal_of;
+        for (i, joints) in inertial.iter_mut().enumerate() {
+            if let Some(joints) = joints {
+                let (off, n) = (offsets[i], offsets[i + 1] - offsets[i]);
+                joints.accelerations(
+                    &carriers[i].links,
+                    &attachment_acceleration[i],
+                    &mut out.link_omega_dot[off..off + n],
+                );
             }
-            // The tensions Tᵢ = A⁻¹(rᵢ − s e_n) = uᵢ − wᵢ s, s = q_n·äᵢ: the elimination
-            // of rᵢ − s e_n differs from that of rᵢ only in its last entry, r̃_n − s, so
-            // one Thomas back-substitution of the eliminated rows gives them, in place.
-            let links = &links[..n];
-            let s = links[n - 1].q.dot(&att);
-            let rows = &self.rows[off..off + n];
-            let eliminated = &mut self.eliminated[off..off + n];
-            let last = &mut eliminated[n - 1];
-            let mut below = (last.u - s) * last.inv_diag;
-            last.u = below;
-            for e in eliminated[..n - 1].iter_mut().rev() {
-                below = (e.u - e.sup * below) * e.inv_diag;
-                e.u = below;
-            }
-            let omega_dot = &mut out.link_omega_dot[off..off + n];
-            // Rod k's pull T_k q_k, carried from the point above it to the point below.
-            let mut pull = links[0].q * eliminated[0].u;
-            let mut above = ge3 + (force[i] + pull) * rows[0].inv_above;
-            for k in 0..n {
-                let (q, row) = (links[k].q, &rows[k]);
-                let below = if k + 1 < n {
-                    let pull_below = links[k + 1].q * eliminated[k + 1].u;
-                    let b = ge3 + (pull_below - pull) * row.inv_below;
-                    pull = pull_below;
-                    b
-                } else {
-                    att
-                };
-                omega_dot[k] = q.cross(&(below - above)) * row.inv_length;
-                above = below;
-            }
+        }
+        for pair in &self.pairs {
+            let [a, b] = pair.cables;
+            let n = pair.links;
+            let att = Vec3Lanes::new(&attachment_acceleration[a], &attachment_acceleration[b]);
+            let rows = &self.rows[pair.first_row..pair.first_row + n];
+            let eliminated = &mut self.eliminated[pair.first_row..pair.first_row + n];
+            let cable_force = Vec3Lanes::new(&force[a], &force[b]);
+            back_substitute(
+                [&carriers[a].links[..n], &carriers[b].links[..n]],
+                &cable_force,
+                &att,
+                rows,
+                eliminated,
+                |k, w| {
+                    out.link_omega_dot[offsets[a] + k] = w.lane(0);
+                    out.link_omega_dot[offsets[b] + k] = w.lane(1);
+                },
+            );
         }
         out.payload_acceleration.iter().all(|v| v.is_finite())
             && w0_dot.iter().all(|v| v.is_finite())
+    }
+}
+
+/// Assembles and Thomas-eliminates the tension systems of two cables of n links, one per
+/// lane, into `eliminated`.
+///
+/// Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the attachment,
+/// whose acceleration is not an unknown of this system). The diagonal
+/// −(1/m_above + 1/m_below) is the model's (`diag0`); the super-diagonal q_k·q_k+1/m_below
+/// is the state's. Each row is assembled and eliminated in one pass (sub-diagonal = sup of
+/// the row above); the right-hand side e_n of wᵢ is untouched by the elimination, so only
+/// its last entry is ever needed, and the back-substitution waits for q·äᵢ.
+fn eliminate(
+    links: [&[LinkState]; 2],
+    force: &Vec3Lanes,
+    rows: &[RowConstants],
+    eliminated: &mut [EliminatedRow],
+) {
+    let n = rows.len();
+    let [la, lb] = links;
+    let (la, lb, eliminated) = (&la[..n], &lb[..n], &mut eliminated[..n]);
+    let (mut sup_above, mut inv_diag_above, mut u_above) =
+        (Lanes::splat(0.0), Lanes::splat(1.0), Lanes::splat(0.0));
+    let mut q = Vec3Lanes::new(&la[0].q, &lb[0].q);
+    for k in 0..n {
+        let row = &rows[k];
+        let omega = Vec3Lanes::new(&la[k].omega, &lb[k].omega);
+        // r_k = −l_k‖ω_k × q_k‖² (l‖q̇‖², the rod's centripetal term) …
+        let mut r = -row.length * omega.cross(&q).norm_squared();
+        let (s_k, q_below) = if k + 1 < n {
+            let q_below = Vec3Lanes::new(&la[k + 1].q, &lb[k + 1].q);
+            (q.dot(&q_below) * row.inv_below, q_below)
+        } else {
+            // … gravity on the attachment side does not cancel: äᵢ is kinematic …
+            r = r + q.z * Lanes::splat(GRAVITY);
+            (Lanes::splat(0.0), q)
+        };
+        // … and the vehicle's applied force on the first rod.
+        if k == 0 {
+            r = r + q.dot(force) * row.inv_above;
+        }
+        // d_k = d_k⁰ − s_k−1²/d_k−1 and r_k − (s_k−1/d_k−1) r_k−1, with 1/d kept (one
+        // division a row, none on the back-substitution's chain, as in chain_tension.rs).
+        let d = row.diag0 - sup_above * sup_above * inv_diag_above;
+        let r = r - sup_above * inv_diag_above * u_above;
+        let inv_d = Lanes::splat(1.0) / d;
+        eliminated[k] = EliminatedRow {
+            inv_diag: inv_d,
+            sup: s_k,
+            u: r,
+        };
+        (sup_above, inv_diag_above, u_above) = (s_k, inv_d, r);
+        q = q_below;
+    }
+}
+
+/// The tensions, the point accelerations and every ω̇_k of two eliminated cables, one per
+/// lane, given their attachments' accelerations äᵢ; `omega_dot(k, ω̇_k)` takes each link's.
+///
+/// Tᵢ = A⁻¹(rᵢ − s e_n) = uᵢ − wᵢ s, s = q_n·äᵢ: the elimination of rᵢ − s e_n differs from
+/// that of rᵢ only in its last entry, r̃_n − s, so one Thomas back-substitution of the
+/// eliminated rows gives them, in place. Then Newton on each point mass gives its
+/// acceleration and ω̇_k = q_k × (ẍ_k − ẍ_k−1)/l_k.
+fn back_substitute(
+    links: [&[LinkState]; 2],
+    force: &Vec3Lanes,
+    attachment: &Vec3Lanes,
+    rows: &[RowConstants],
+    eliminated: &mut [EliminatedRow],
+    mut omega_dot: impl FnMut(usize, Vec3Lanes),
+) {
+    let n = rows.len();
+    let [la, lb] = links;
+    let (la, lb, eliminated) = (&la[..n], &lb[..n], &mut eliminated[..n]);
+    let s = Vec3Lanes::new(&la[n - 1].q, &lb[n - 1].q).dot(attachment);
+    let last = &mut eliminated[n - 1];
+    let mut below = (last.u - s) * last.inv_diag;
+    last.u = below;
+    for e in eliminated[..n - 1].iter_mut().rev() {
+        below = (e.u - e.sup * below) * e.inv_diag;
+        e.u = below;
+    }
+    let ge3 = Vec3Lanes::splat(&Vec3::new(0.0, 0.0, GRAVITY));
+    // Rod k's pull T_k q_k, carried from the point above it to the point below.
+    let mut q = Vec3Lanes::new(&la[0].q, &lb[0].q);
+    let mut pull = q.scale(eliminated[0].u);
+    let mut above = ge3 + (*force + pull).scale(rows[0].inv_above);
+    for k in 0..n {
+        let row = &rows[k];
+        let (below, q_below) = if k + 1 < n {
+            let q_below = Vec3Lanes::new(&la[k + 1].q, &lb[k + 1].q);
+            let pull_below = q_below.scale(eliminated[k + 1].u);
+            let b = ge3 + (pull_below - pull).scale(row.inv_below);
+            pull = pull_below;
+            (b, q_below)
+        } else {
+            (*attachment, q)
+        };
+        omega_dot(k, q.cross(&(below - above)).scale(row.inv_length));
+        above = below;
+        q = q_below;
     }
 }
 
@@ -409,6 +534,125 @@ fn last_mass(c: &slung_models::Carrier) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
+    use slung_models::{CableLink, Carrier, Payload, PayloadAssembly, Quadrotor};
+
+    /// An assembly whose cable i has `links[i].0` links, with link inertia when
+    /// `links[i].1`; masses, lengths and attachments differ from link to link.
+    fn model(links: &[(usize, bool)]) -> PayloadAssembly {
+        let carriers = links
+            .iter()
+            .enumerate()
+            .map(|(i, &(n, inertia))| Carrier {
+                quadrotor: Quadrotor {
+                    name: format!("q{i}"),
+                    mass: 0.7 + 0.05 * i as f64,
+                    inertia: Matrix3::from_diagonal(&Vector3::new(5e-3, 6e-3, 1.1e-2)),
+                    rotors: None,
+                    cable_attachment: Vec3::zeros(),
+                },
+                cable: (0..n)
+                    .map(|k| {
+                        let length = 0.1 + 0.013 * (i + 2 * k) as f64;
+                        CableLink {
+                            name: format!("q{i}_link{k}"),
+                            mass: 0.01 + 0.002 * (3 * i + k) as f64,
+                            length,
+                            inertia: if inertia { 1e-6 } else { 0.0 },
+                            axial_inertia: if inertia { 1e-6 } else { 0.0 },
+                            center_of_mass: length,
+                        }
+                    })
+                    .collect(),
+                attachment: Vector3::new(0.3 * (i as f64).cos(), 0.3 * (i as f64).sin(), -0.1),
+            })
+            .collect();
+        PayloadAssembly {
+            name: "pairs".into(),
+            payload: Payload {
+                name: "payload".into(),
+                mass: 0.5,
+                inertia: Matrix3::from_diagonal(&Vector3::new(0.03, 0.04, 0.05)),
+            },
+            carriers,
+        }
+    }
+
+    /// Each point-mass cable is paired with the next unpaired one of its length, in model
+    /// order, or with itself; cables with link inertia are in no pair.
+    #[test]
+    fn cables_pair_by_length_in_model_order() {
+        let p = Prepared::new(model(&[
+            (3, false),
+            (5, false),
+            (3, true),
+            (3, false),
+            (5, false),
+            (5, false),
+            (2, false),
+        ]))
+        .unwrap();
+        let s = Structured::new(&p);
+        let plan: Vec<_> = s
+            .pairs
+            .iter()
+            .map(|c| (c.cables, c.first_row, c.links))
+            .collect();
+        assert_eq!(
+            plan,
+            [
+                ([0, 3], 0, 3),
+                ([1, 4], 3, 5),
+                ([5, 5], 8, 5),
+                ([6, 6], 13, 2)
+            ]
+        );
+        assert_eq!(s.rows.len(), 15);
+        assert_eq!(s.lane_of[3], (0, 1));
+        assert_eq!(s.lane_of[5], (2, 0));
+        assert!(s.inertial[2].is_some() && s.inertial.iter().filter(|j| j.is_some()).count() == 1);
+    }
+
+    /// A lane's numbers are those of its cable solved alone: cable a beside cable b gives,
+    /// in lane 0, the bits of cable a beside itself, in the elimination and in the
+    /// back-substitution.
+    #[test]
+    fn a_lane_is_its_cable_alone_to_the_bit() {
+        let p = Prepared::new(model(&[(4, false), (4, false)])).unwrap();
+        let s = Structured::new(&p);
+        let rows = &s.rows[..4];
+        let w = |k: usize| Vec3::new((k as f64 * 0.7).sin(), (k as f64 * 1.3).cos(), 0.4);
+        let link = |k: usize| {
+            let q = Vec3::new(0.1 * w(k).x, 0.1 * w(k).y, 1.0).normalize();
+            LinkState {
+                q,
+                omega: q.cross(&w(k + 10)),
+            }
+        };
+        let a: Vec<_> = (0..4).map(link).collect();
+        let b: Vec<_> = (4..8).map(link).collect();
+        let (fa, fb) = (Vec3::new(0.1, -0.2, -7.5), Vec3::new(-0.3, 0.05, -8.1));
+        let (att_a, att_b) = (Vec3::new(0.2, 0.1, -0.3), Vec3::new(-0.1, 0.4, 0.2));
+        let solve = |other: &[LinkState], f_other: &Vec3, att_other: &Vec3| {
+            // Lane 0 always cable a; lane 1 the other cable. The rows' constants are cable
+            // 0's and 1's, which differ: lane 0 must not see lane 1's.
+            let mut eliminated = vec![EliminatedRow::default(); 4];
+            let force = Vec3Lanes::new(&fa, f_other);
+            let att = Vec3Lanes::new(&att_a, att_other);
+            eliminate([&a, other], &force, rows, &mut eliminated);
+            let mut omega_dot = [Vec3::zeros(); 4];
+            back_substitute([&a, other], &force, &att, rows, &mut eliminated, |k, w| {
+                omega_dot[k] = w.lane(0)
+            });
+            let tensions: Vec<u64> = eliminated.iter().map(|e| e.u.lane(0).to_bits()).collect();
+            let bits: Vec<u64> = omega_dot
+                .iter()
+                .flat_map(|v| v.iter().map(|c| c.to_bits()))
+                .collect();
+            (tensions, bits)
+        };
+        assert_eq!(solve(&b, &fb, &att_b), solve(&a, &fa, &att_a));
+    }
 
     #[test]
     fn spd6_solve_matches_nalgebra() {
