@@ -5,6 +5,7 @@
 use slung_geometry::{orthogonality_error, unit_norm_error, Mat3, Vec3};
 use slung_models::PayloadAssembly;
 
+use crate::finite::{all_finite, Vectors};
 use crate::{LinkState, PlantError, RigidBodyState};
 
 /// The attitude of vehicle i and the state of its cable.
@@ -161,20 +162,9 @@ impl AssemblyState {
         }
     }
 
-    /// True when every number is finite.
+    /// True when every number is finite (`finite.rs`: one pass).
     pub fn is_finite(&self) -> bool {
-        let fin = |v: &Vec3| v.iter().all(|c| c.is_finite());
-        let b = &self.payload;
-        self.t.is_finite()
-            && fin(&b.x)
-            && fin(&b.v)
-            && b.r.iter().all(|c| c.is_finite())
-            && fin(&b.omega)
-            && self.carriers.iter().all(|c| {
-                c.r.iter().all(|v| v.is_finite())
-                    && fin(&c.omega)
-                    && c.links.iter().all(|l| fin(&l.q) && fin(&l.omega))
-            })
+        all_finite(self)
     }
 
     /// Checks that the state fits the model and lies on the configuration manifold
@@ -230,6 +220,24 @@ impl AssemblyState {
             }
         }
         Ok(())
+    }
+}
+
+impl Vectors for AssemblyState {
+    #[inline]
+    fn each_vector(&self, mut f: impl FnMut(&Vec3)) {
+        f(&Vec3::new(self.t, 0.0, 0.0));
+        self.payload.each_vector(&mut f);
+        for c in &self.carriers {
+            for col in c.r.column_iter() {
+                f(&col.into_owned());
+            }
+            f(&c.omega);
+            for l in &c.links {
+                f(&l.q);
+                f(&l.omega);
+            }
+        }
     }
 }
 

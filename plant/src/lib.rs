@@ -9,6 +9,7 @@ mod assembly_disturbance;
 mod assembly_state;
 mod disturbance;
 mod error;
+mod finite;
 mod input;
 mod plant_trait;
 mod state;

@@ -1,6 +1,7 @@
 use slung_geometry::{orthogonality_error, unit_norm_error, Mat3, Vec3};
 use slung_models::VehicleModel;
 
+use crate::finite::{all_finite, Vectors};
 use crate::{PlantError, PointMotion};
 
 /// Position, velocity, attitude and body rate of a rigid body (thesis §2.1).
@@ -149,16 +150,9 @@ impl State {
             .unwrap_or(self.body.x)
     }
 
-    /// True when every number is finite.
+    /// True when every number is finite (`finite.rs`: one pass).
     pub fn is_finite(&self) -> bool {
-        let b = &self.body;
-        let fin = |v: &Vec3| v.iter().all(|c| c.is_finite());
-        self.t.is_finite()
-            && fin(&b.x)
-            && fin(&b.v)
-            && b.r.iter().all(|c| c.is_finite())
-            && fin(&b.omega)
-            && self.links.iter().all(|l| fin(&l.q) && fin(&l.omega))
+        all_finite(self)
     }
 
     /// Checks that the state fits the model and lies on SO(3) × ℝ³ × (S²)ⁿ with
@@ -202,6 +196,30 @@ impl State {
             }
         }
         Ok(())
+    }
+}
+
+impl Vectors for RigidBodyState {
+    #[inline]
+    fn each_vector(&self, mut f: impl FnMut(&Vec3)) {
+        f(&self.x);
+        f(&self.v);
+        for c in self.r.column_iter() {
+            f(&c.into_owned());
+        }
+        f(&self.omega);
+    }
+}
+
+impl Vectors for State {
+    #[inline]
+    fn each_vector(&self, mut f: impl FnMut(&Vec3)) {
+        f(&Vec3::new(self.t, 0.0, 0.0));
+        self.body.each_vector(&mut f);
+        for l in &self.links {
+            f(&l.q);
+            f(&l.omega);
+        }
     }
 }
 
