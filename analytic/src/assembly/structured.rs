@@ -70,9 +70,9 @@ struct EliminatedRow {
 struct CablePair {
     /// The two vehicles (the same one twice for a cable paired with itself).
     cables: [usize; 2],
-    /// The pair's rows in `rows` and `eliminated`: `first_row..first_row + links`.
-    first_row: usize,
-    links: usize,
+    /// The model's constants of each row, and the rows after elimination (one per link).
+    rows: Vec<RowConstants>,
+    eliminated: Vec<EliminatedRow>,
 }
 
 /// Scratch of the structured solve (allocated once).
@@ -81,8 +81,6 @@ pub(crate) struct Structured {
     pairs: Vec<CablePair>,
     /// Per point-mass cable: its pair and lane.
     lane_of: Vec<(usize, usize)>,
-    rows: Vec<RowConstants>,
-    eliminated: Vec<EliminatedRow>,
     /// Per vehicle: Ω₀×(Ω₀×ρᵢ), the centripetal part of äᵢ in the body frame (the
     /// payload system needs it), then, once the payload is solved, äᵢ itself (inertial;
     /// the back-substitution's).
@@ -133,7 +131,6 @@ impl Structured {
         // length, or with itself.
         let mut pairs = Vec::new();
         let mut lane_of = vec![(usize::MAX, 0); carriers.len()];
-        let mut rows = Vec::new();
         for i in 0..carriers.len() {
             if inertial[i].is_some() || lane_of[i].0 != usize::MAX {
                 continue;
@@ -150,28 +147,28 @@ impl Structured {
             if partner != i {
                 lane_of[partner] = (pairs.len(), 1);
             }
+            let rows = (0..links)
+                .map(|k| {
+                    let (a, b) = (row(i, k), row(partner, k));
+                    let lanes = |f: usize| Lanes::new(a[f], b[f]);
+                    RowConstants {
+                        diag0: lanes(0),
+                        inv_above: lanes(1),
+                        inv_below: lanes(2),
+                        length: lanes(3),
+                        inv_length: lanes(4),
+                    }
+                })
+                .collect();
             pairs.push(CablePair {
                 cables: [i, partner],
-                first_row: rows.len(),
-                links,
+                rows,
+                eliminated: vec![EliminatedRow::default(); links],
             });
-            rows.extend((0..links).map(|k| {
-                let (a, b) = (row(i, k), row(partner, k));
-                let lanes = |f: usize| Lanes::new(a[f], b[f]);
-                RowConstants {
-                    diag0: lanes(0),
-                    inv_above: lanes(1),
-                    inv_below: lanes(2),
-                    length: lanes(3),
-                    inv_length: lanes(4),
-                }
-            }));
         }
         Self {
             pairs,
             lane_of,
-            eliminated: vec![EliminatedRow::default(); rows.len()],
-            rows,
             centripetal: vec![Vec3::zeros(); carriers.len()],
             rigid_mass: p.model.payload.mass + carriers.iter().map(last_mass).sum::<f64>(),
             rigid_moment: carriers.iter().map(|c| c.attachment * last_mass(c)).sum(),
@@ -212,17 +209,14 @@ impl Structured {
 
         // Every point-mass cable's tension system, assembled and eliminated, two cables
         // at a time.
-        for pair in &self.pairs {
+        for pair in &mut self.pairs {
             let [a, b] = pair.cables;
-            let n = pair.links;
-            let rows = &self.rows[pair.first_row..pair.first_row + n];
-            let eliminated = &mut self.eliminated[pair.first_row..pair.first_row + n];
             let cable_force = Vec3Lanes::new(&force[a], &force[b]);
             eliminate(
-                [&carriers[a].links[..n], &carriers[b].links[..n]],
+                [&carriers[a].links, &carriers[b].links],
                 &cable_force,
-                rows,
-                eliminated,
+                &pair.rows,
+                &mut pair.eliminated,
             );
         }
 
@@ -277,7 +271,10 @@ impl Structured {
             // Last row: u_n = (A⁻¹rᵢ)_n = r̃_n/d_n and w_n = (A⁻¹e_n)_n = 1/d_n (r̃_n stays
             // for the back-substitution).
             let (pair, lane) = lane_of[i];
-            let last = &self.eliminated[self.pairs[pair].first_row + n - 1];
+            // (Every cable has a link: `PayloadAssembly::validate`.)
+            let Some(last) = self.pairs[pair].eliminated.last() else {
+                continue;
+            };
             let w_last = last.inv_diag.lane(lane);
             let u_last = last.u.lane(lane) * w_last;
             // Cable i pulls the payload at ρᵢ with −T_n q = −(u_n − w_n q·äᵢ) q, i.e. an
@@ -333,19 +330,16 @@ impl Structured {
                 );
             }
         }
-        for pair in &self.pairs {
+        for pair in &mut self.pairs {
             let [a, b] = pair.cables;
-            let n = pair.links;
             let att = Vec3Lanes::new(&attachment_acceleration[a], &attachment_acceleration[b]);
-            let rows = &self.rows[pair.first_row..pair.first_row + n];
-            let eliminated = &mut self.eliminated[pair.first_row..pair.first_row + n];
             let cable_force = Vec3Lanes::new(&force[a], &force[b]);
             back_substitute(
-                [&carriers[a].links[..n], &carriers[b].links[..n]],
+                [&carriers[a].links, &carriers[b].links],
                 &cable_force,
                 &att,
-                rows,
-                eliminated,
+                &pair.rows,
+                &mut pair.eliminated,
                 |k, w| {
                     out.link_omega_dot[offsets[a] + k] = w.lane(0);
                     out.link_omega_dot[offsets[b] + k] = w.lane(1);
@@ -596,18 +590,17 @@ mod tests {
         let plan: Vec<_> = s
             .pairs
             .iter()
-            .map(|c| (c.cables, c.first_row, c.links))
+            .map(|c| (c.cables, c.rows.len(), c.eliminated.len()))
             .collect();
         assert_eq!(
             plan,
             [
-                ([0, 3], 0, 3),
-                ([1, 4], 3, 5),
-                ([5, 5], 8, 5),
-                ([6, 6], 13, 2)
+                ([0, 3], 3, 3),
+                ([1, 4], 5, 5),
+                ([5, 5], 5, 5),
+                ([6, 6], 2, 2)
             ]
         );
-        assert_eq!(s.rows.len(), 15);
         assert_eq!(s.lane_of[3], (0, 1));
         assert_eq!(s.lane_of[5], (2, 0));
         assert!(s.inertial[2].is_some() && s.inertial.iter().filter(|j| j.is_some()).count() == 1);
@@ -620,7 +613,7 @@ mod tests {
     fn a_lane_is_its_cable_alone_to_the_bit() {
         let p = Prepared::new(model(&[(4, false), (4, false)])).unwrap();
         let s = Structured::new(&p);
-        let rows = &s.rows[..4];
+        let rows = &s.pairs[0].rows;
         let w = |k: usize| Vec3::new((k as f64 * 0.7).sin(), (k as f64 * 1.3).cos(), 0.4);
         let link = |k: usize| {
             let q = Vec3::new(0.1 * w(k).x, 0.1 * w(k).y, 1.0).normalize();
