@@ -229,14 +229,9 @@ impl Vectors for AssemblyState {
         f(&Vec3::new(self.t, 0.0, 0.0));
         self.payload.each_vector(&mut f);
         for c in &self.carriers {
-            for col in c.r.column_iter() {
-                f(&col.into_owned());
-            }
+            c.r.each_vector(&mut f);
             f(&c.omega);
-            for l in &c.links {
-                f(&l.q);
-                f(&l.omega);
-            }
+            c.links.each_vector(&mut f);
         }
     }
 }

@@ -7,7 +7,7 @@
 //! finite (a non-finite number, or finite ones that overflowed) are the numbers tested
 //! one by one, so the answer is always the exact one.
 
-use slung_geometry::Vec3;
+use slung_geometry::{Mat3, Vec3};
 
 /// A state whose numbers can be handed over three at a time.
 pub(crate) trait Vectors {
@@ -15,8 +15,27 @@ pub(crate) trait Vectors {
     fn each_vector(&self, f: impl FnMut(&Vec3));
 }
 
+impl Vectors for Mat3 {
+    /// Column by column.
+    #[inline]
+    fn each_vector(&self, mut f: impl FnMut(&Vec3)) {
+        for c in self.column_iter() {
+            f(&c.into_owned());
+        }
+    }
+}
+
+impl<T: Vectors> Vectors for [T] {
+    #[inline]
+    fn each_vector(&self, mut f: impl FnMut(&Vec3)) {
+        for x in self {
+            x.each_vector(&mut f);
+        }
+    }
+}
+
 /// True when every number of `x` is finite.
-pub(crate) fn all_finite(x: &impl Vectors) -> bool {
+pub(crate) fn all_finite(x: &(impl Vectors + ?Sized)) -> bool {
     let mut sum = Vec3::zeros();
     x.each_vector(|v| sum += v);
     if (sum.x + sum.y + sum.z).is_finite() {

@@ -204,9 +204,15 @@ impl Vectors for RigidBodyState {
     fn each_vector(&self, mut f: impl FnMut(&Vec3)) {
         f(&self.x);
         f(&self.v);
-        for c in self.r.column_iter() {
-            f(&c.into_owned());
-        }
+        self.r.each_vector(&mut f);
+        f(&self.omega);
+    }
+}
+
+impl Vectors for LinkState {
+    #[inline]
+    fn each_vector(&self, mut f: impl FnMut(&Vec3)) {
+        f(&self.q);
         f(&self.omega);
     }
 }
@@ -216,10 +222,7 @@ impl Vectors for State {
     fn each_vector(&self, mut f: impl FnMut(&Vec3)) {
         f(&Vec3::new(self.t, 0.0, 0.0));
         self.body.each_vector(&mut f);
-        for l in &self.links {
-            f(&l.q);
-            f(&l.omega);
-        }
+        self.links.each_vector(&mut f);
     }
 }
 
