@@ -1,11 +1,12 @@
 //! Two independent problems side by side: a number of each in one [`Lanes`], a vector of
 //! each in one [`Vec3Lanes`], every operation lane by lane.
 //!
-//! Why: the structured Ch. 4 solve treats the cables one by one, and each cable's
-//! tension system is a short chain of scalar operations that leaves half of every SSE2
+//! Why: the structured Ch. 4 solve treated the cables one by one, and each cable's
+//! tension system is a chain of dependent divisions that leaves half of every SSE2
 //! register empty (the compiler packs a vector's x and y, not its z, and shuffles for
-//! every cross product). Two cables of one length in the two lanes do both cables' work
-//! in the instructions of one (docs/performance.md, "Two cables at once").
+//! every cross product). Two cables of one length in the two lanes run both chains at once
+//! and need no shuffles: the box's solve took 10 % fewer instructions and its loop 7 % less
+//! time (docs/performance.md, "Two cables at once").
 //!
 //! Each lane's arithmetic is exactly the scalar formula's, operation for operation and in
 //! the same order (the products and sums of nalgebra's `cross`, `dot` and
