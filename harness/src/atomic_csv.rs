@@ -180,7 +180,7 @@ impl AtomicCsv {
             what: "cannot create the file",
             source,
         })?;
-        // Gathered into pieces of a MiB: the crate writes each page and each page header
+        // Gathered into pieces of 64 kB: the crate writes each page and each page header
         // by itself and flushes after every column chunk.
         let file = ParquetSink::new(file);
         let writer = match SerializedFileWriter::new(file, Arc::new(schema), Arc::new(props)) {
@@ -414,23 +414,36 @@ fn write_blocks(
 /// each [`GROUP_VALUES`] values and at the end, then the footer, and syncs the file. A
 /// run dropped unfinished closes the channel too, so its rows so far make a complete
 /// file.
+///
+/// The columns are one buffer, column after column, allocated once for a whole group
+/// and reused: a page of memory touched for the first time costs this virtual machine
+/// ≈ 3.8 µs (four Ch. 3 steps), and growing one vector per column, each doubling a
+/// copy into new pages, made the thread's heap grow in 154 steps in the Ch. 3 run with
+/// a row every step, each a `mprotect` that holds the process's memory map against the
+/// run loop (docs/performance.md, "The writer's memory").
 fn write_parquet_blocks(
     mut writer: SerializedFileWriter<ParquetSink>,
     width: usize,
     incoming: Receiver<Vec<f64>>,
     recycle: SyncSender<Vec<f64>>,
 ) -> std::io::Result<()> {
-    let group_rows = (GROUP_VALUES / width.max(1)).max(1);
-    let mut columns: Vec<Vec<f64>> = (0..width).map(|_| Vec::new()).collect();
+    let width = width.max(1);
+    let group_rows = (GROUP_VALUES / width).max(1);
+    let mut columns: Vec<f64> = Vec::new();
     let mut rows = 0;
     for mut block in incoming {
-        for row in block.chunks(width.max(1)) {
-            for (c, v) in columns.iter_mut().zip(row) {
-                c.push(*v);
+        if columns.is_empty() {
+            // The kernel hands out zeroed pages as they are first written: a short trace
+            // touches a page or two of each column, not the whole group.
+            columns = vec![0.0; width * group_rows];
+        }
+        for row in block.chunks(width) {
+            for (c, v) in row.iter().enumerate() {
+                columns[c * group_rows + rows] = *v;
             }
             rows += 1;
             if rows == group_rows {
-                write_group(&mut writer, &mut columns).map_err(io_error)?;
+                write_group(&mut writer, &columns, group_rows, rows).map_err(io_error)?;
                 rows = 0;
             }
         }
@@ -438,7 +451,7 @@ fn write_parquet_blocks(
         let _ = recycle.try_send(block);
     }
     if rows > 0 {
-        write_group(&mut writer, &mut columns).map_err(io_error)?;
+        write_group(&mut writer, &columns, group_rows, rows).map_err(io_error)?;
     }
     writer.into_inner().map_err(io_error)?.finish()
 }
@@ -458,18 +471,21 @@ fn io_error(e: parquet::errors::ParquetError) -> std::io::Error {
     }
 }
 
-/// Writes `columns` as one row group and empties them.
+/// Writes the first `rows` values of each column of `columns` (column after column,
+/// `stride` values apart) as one row group.
 fn write_group(
     writer: &mut SerializedFileWriter<ParquetSink>,
-    columns: &mut [Vec<f64>],
+    columns: &[f64],
+    stride: usize,
+    rows: usize,
 ) -> Result<(), parquet::errors::ParquetError> {
     let mut group = writer.next_row_group()?;
     let mut k = 0;
     while let Some(mut col) = group.next_column()? {
+        let start = k * stride;
         col.typed::<DoubleType>()
-            .write_batch(&columns[k], None, None)?;
+            .write_batch(&columns[start..start + rows], None, None)?;
         col.close()?;
-        columns[k].clear();
         k += 1;
     }
     group.close()?;

@@ -16,7 +16,10 @@
 //!
 //! The Parquet crate flushes its sink after every column chunk, which through a
 //! `BufWriter` was a `write` of ≈ 3 kB for each of the box's 347 columns in every row
-//! group (8,817 calls a run); [`ParquetSink`] writes a MiB at a time.
+//! group (8,817 calls a run); [`ParquetSink`] writes 64 kB at a time. Not more: its
+//! buffer is memory the process touches for the first time, ≈ 3.8 µs a 4 kB page on
+//! this virtual machine, and a MiB of it was a millisecond of every Parquet run
+//! (docs/performance.md, "The writer's memory").
 
 use std::fs::File;
 use std::io::Write;
@@ -27,8 +30,8 @@ const EARLY_WRITEBACK_BYTES: u64 = 64 << 10;
 const LATE_WRITEBACK_BYTES: u64 = 1 << 20;
 const EARLY_BYTES: u64 = 1 << 20;
 
-/// The size of the pieces the Parquet sink writes.
-const SINK_BYTES: usize = 1 << 20;
+/// The size of the pieces the Parquet sink writes: its buffer, which never grows.
+const SINK_BYTES: usize = 64 << 10;
 
 /// A file written front to back, with the range written since the last request to start
 /// its writeback.
@@ -92,7 +95,7 @@ fn start_writeback(file: &File, offset: u64, len: u64) {
 }
 
 /// What the Parquet writer writes into: its bytes gathered and written to the file in
-/// pieces of a MiB. Its `flush` does nothing, since the crate flushes after every column
+/// pieces of 64 kB. Its `flush` does nothing, since the crate flushes after every column
 /// chunk; [`finish`](Self::finish) writes the rest and syncs the file.
 pub(crate) struct ParquetSink {
     file: WrittenFile,
@@ -116,15 +119,20 @@ impl ParquetSink {
 
 impl Write for ParquetSink {
     fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
-        self.pending.extend_from_slice(bytes);
-        if self.pending.len() >= SINK_BYTES {
+        if self.pending.len() + bytes.len() > SINK_BYTES {
             self.file.write_all(&self.pending)?;
             self.pending.clear();
+        }
+        if bytes.len() >= SINK_BYTES {
+            // A column chunk's page larger than the buffer goes out as it is.
+            self.file.write_all(bytes)?;
+        } else {
+            self.pending.extend_from_slice(bytes);
         }
         Ok(bytes.len())
     }
 
-    /// Nothing: the bytes go out a MiB at a time, and the rest at `finish`.
+    /// Nothing: the bytes go out 64 kB at a time, and the rest at `finish`.
     fn flush(&mut self) -> std::io::Result<()> {
         Ok(())
     }
@@ -141,9 +149,15 @@ mod tests {
         let path = dir.join("sink.bin");
         let mut sink = ParquetSink::new(File::create(&path).unwrap());
         let mut expected = Vec::new();
-        // Pieces of many sizes, across several MiB boundaries.
+        // Pieces of many sizes across many buffer boundaries, some larger than the
+        // buffer (written as they are).
         for k in 0..4000usize {
-            let piece: Vec<u8> = (0..(k * 37) % 3001).map(|i| (i * 31 + k) as u8).collect();
+            let len = if k % 97 == 0 {
+                SINK_BYTES + k
+            } else {
+                (k * 37) % 3001
+            };
+            let piece: Vec<u8> = (0..len).map(|i| (i * 31 + k) as u8).collect();
             sink.write_all(&piece).unwrap();
             sink.flush().unwrap();
             expected.extend_from_slice(&piece);
