@@ -156,15 +156,17 @@ fn a_closed_standard_output_ends_quietly_with_141() {
     let d = tempfile::tempdir().unwrap();
     let pa = write(d.path(), "a.csv", A);
     let pb = write(d.path(), "b.csv", A);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_slung"))
+    // The reading end closed before the command starts, so that its first write fails
+    // whatever the scheduling (closing it after the spawn raced the command, which could
+    // write its report into the pipe first and exit 0).
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(env!("CARGO_BIN_EXE_slung"))
         .args(["diff", pa.to_str().unwrap(), pb.to_str().unwrap()])
-        .stdout(std::process::Stdio::piped())
+        .stdout(writer)
         .stderr(std::process::Stdio::piped())
-        .spawn()
+        .output()
         .expect("the slung binary runs");
-    // Close the reading end before the command has read its traces.
-    drop(child.stdout.take());
-    let o = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.is_empty(), "{err}");
     assert_eq!(o.status.code(), Some(141));
