@@ -137,7 +137,9 @@ impl<S: PlantState> ManifoldPlant<S> {
 /// instructions (callgrind); this is ≈ 0.8k.
 ///
 /// * The vectors are summed: a sum is finite when every term is (a finite sum of huge
-///   terms can overflow to infinity, which only sends the state to the exact checks).
+///   terms can overflow to infinity, which only sends the state to the exact checks);
+///   the harness's check of every state it reads, `slung_plant`'s `finite.rs`, is that
+///   sum alone.
 /// * A rotation's ‖RᵀR − I‖² from the six distinct entries of the symmetric RᵀR (the
 ///   columns' dot products), and a direction's ‖q‖², are compared with bounds a little
 ///   inside the limit (1 − 1e-2 of it), far wider than the rounding that separates these

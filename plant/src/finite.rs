@@ -5,7 +5,9 @@
 //! about what the plant spends on its own checks. A sum is finite when every term is: a
 //! NaN or an infinity in any term makes it NaN or infinite. Only when the sum is not
 //! finite (a non-finite number, or finite ones that overflowed) are the numbers tested
-//! one by one, so the answer is always the exact one.
+//! one by one, so the answer is always the exact one. The analytic plants' own check
+//! after each step (`slung_analytic`'s `manifold_plant::Screen`) uses the same sum, in the
+//! one pass that also bounds the drift from the manifold, which this check does not need.
 
 use slung_geometry::{Mat3, Vec3};
 
