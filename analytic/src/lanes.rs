@@ -6,7 +6,14 @@
 //! register empty (the compiler packs a vector's x and y, not its z, and shuffles for
 //! every cross product). Two cables of one length in the two lanes run both chains at once
 //! and need no shuffles: the box's solve took 10 % fewer instructions and its loop 7 % less
-//! time (docs/performance.md, "Two cables at once").
+//! time (docs/performance.md, "Two cables at once"). The RKMK4 moves take two neighbouring
+//! links of a cable the same way (`rates.rs`).
+//!
+//! A [`Lanes`] is one SSE2 register (`wide`'s `f64x2`), not two f64: written as two f64,
+//! LLVM re-packed the lanes as it liked, x with y of one link and shuffles between, and the
+//! paired link moves took as many instructions as one link at a time (10.96k → 10.92k a
+//! box step, callgrind); as one register the solve went 16.27k → 14.60k and the moves
+//! 10.92k → 9.48k (docs/performance.md, "One register a pair").
 //!
 //! Each lane's arithmetic is exactly the scalar formula's, operation for operation and in
 //! the same order (the products and sums of nalgebra's `cross`, `dot` and
@@ -16,25 +23,41 @@
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use slung_geometry::Vec3;
+use wide::f64x2;
 
-/// One f64 of each of two problems.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Lanes(pub [f64; 2]);
+/// One f64 of each of two problems, in one SSE2 register on x86-64 (every x86-64
+/// processor has SSE2, so the portable build has it; `wide`'s `f64x2`, two f64 where
+/// there is no such register). Each operation rounds every lane as the scalar one would
+/// (IEEE-754, nothing fused).
+#[derive(Clone, Copy, Default, PartialEq)]
+pub(crate) struct Lanes(f64x2);
 
 impl Lanes {
     #[inline(always)]
     pub fn new(a: f64, b: f64) -> Self {
-        Self([a, b])
+        Self(f64x2::new([a, b]))
     }
 
     #[inline(always)]
     pub fn splat(v: f64) -> Self {
-        Self([v, v])
+        Self(f64x2::splat(v))
+    }
+
+    /// Both lanes, lane 0 first.
+    #[inline(always)]
+    pub fn to_array(self) -> [f64; 2] {
+        self.0.to_array()
     }
 
     #[inline(always)]
     pub fn lane(self, i: usize) -> f64 {
-        self.0[i]
+        self.to_array()[i]
+    }
+}
+
+impl std::fmt::Debug for Lanes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple("Lanes").field(&self.to_array()).finish()
     }
 }
 
@@ -44,7 +67,7 @@ macro_rules! lane_op {
             type Output = Lanes;
             #[inline(always)]
             fn $method(self, rhs: Lanes) -> Lanes {
-                Lanes([self.0[0] $op rhs.0[0], self.0[1] $op rhs.0[1]])
+                Lanes(self.0 $op rhs.0)
             }
         }
     };
@@ -56,9 +79,10 @@ lane_op!(Div, div, /);
 
 impl Neg for Lanes {
     type Output = Lanes;
+    /// The sign bit flipped, as scalar negation does (for a zero and a NaN too).
     #[inline(always)]
     fn neg(self) -> Lanes {
-        Lanes([-self.0[0], -self.0[1]])
+        Lanes(-self.0)
     }
 }
 
@@ -74,9 +98,9 @@ impl Vec3Lanes {
     #[inline(always)]
     pub fn new(a: &Vec3, b: &Vec3) -> Self {
         Self {
-            x: Lanes([a.x, b.x]),
-            y: Lanes([a.y, b.y]),
-            z: Lanes([a.z, b.z]),
+            x: Lanes::new(a.x, b.x),
+            y: Lanes::new(a.y, b.y),
+            z: Lanes::new(a.z, b.z),
         }
     }
 
@@ -89,7 +113,7 @@ impl Vec3Lanes {
     /// Lane `i` as a vector.
     #[inline(always)]
     pub fn lane(&self, i: usize) -> Vec3 {
-        Vec3::new(self.x.0[i], self.y.0[i], self.z.0[i])
+        Vec3::new(self.x.lane(i), self.y.lane(i), self.z.lane(i))
     }
 
     /// a × b, as nalgebra forms it: (a_y b_z − a_z b_y, a_z b_x − a_x b_z, a_x b_y − a_y b_x).

@@ -1,6 +1,7 @@
 use slung_geometry::Vec3;
 use slung_plant::{LinkState, RigidBodyState};
 
+use crate::lanes::{Lanes, Vec3Lanes};
 use crate::rkmk4::So3Maps;
 
 /// The time derivative of a [`State`](slung_plant::State), written as the Lie-algebra
@@ -92,6 +93,10 @@ impl Rates {
 
     /// `out` = the links `from`, the links `first`, `first + 1`, … of these rates, moved
     /// by u = scale·self: exp(û_qᵢ) qᵢ, ωᵢ + u_ωᵢ.
+    ///
+    /// Two neighbouring links at a time, one per lane of an SSE2 register (`lanes.rs`):
+    /// one at a time the compiler packs a vector's x and y and leaves z alone, and the
+    /// cross products shuffle; each lane is the bits of its link moved alone.
     #[inline]
     pub(crate) fn move_links<M: So3Maps>(
         &self,
@@ -102,11 +107,43 @@ impl Rates {
     ) {
         let n = from.len();
         debug_assert_eq!(out.len(), n);
-        let (q_gen, omega_dot) = (
+        let (q_gen, omega_dot, out) = (
             &self.q_generator[first..first + n],
             &self.link_omega_dot[first..first + n],
+            &mut out[..n],
         );
-        for (((o, f), g), wd) in out.iter_mut().zip(from).zip(q_gen).zip(omega_dot) {
+        let (from_pairs, q_gen_pairs, omega_dot_pairs) = (
+            from.chunks_exact(2),
+            q_gen.chunks_exact(2),
+            omega_dot.chunks_exact(2),
+        );
+        let (from_rest, q_gen_rest, omega_dot_rest) = (
+            from_pairs.remainder(),
+            q_gen_pairs.remainder(),
+            omega_dot_pairs.remainder(),
+        );
+        let mut out_pairs = out.chunks_exact_mut(2);
+        let s = Lanes::splat(scale);
+        for (((o, f), g), wd) in (&mut out_pairs)
+            .zip(from_pairs)
+            .zip(q_gen_pairs)
+            .zip(omega_dot_pairs)
+        {
+            let lanes = |a: &Vec3, b: &Vec3| Vec3Lanes::new(a, b);
+            let q = M::move_directions(&lanes(&f[0].q, &f[1].q), &lanes(&g[0], &g[1]), scale);
+            let omega = lanes(&f[0].omega, &f[1].omega) + lanes(&wd[0], &wd[1]).scale(s);
+            for (lane, o) in o.iter_mut().enumerate() {
+                o.q = q.lane(lane);
+                o.omega = omega.lane(lane);
+            }
+        }
+        for (((o, f), g), wd) in out_pairs
+            .into_remainder()
+            .iter_mut()
+            .zip(from_rest)
+            .zip(q_gen_rest)
+            .zip(omega_dot_rest)
+        {
             o.q = M::move_direction(&f.q, g, scale);
             o.omega = f.omega + wd * scale;
         }
@@ -149,4 +186,42 @@ pub(crate) fn rotation_bracket_added(a: &Vec3, coef: f64, b: &Vec3) -> Vec3 {
 #[inline]
 pub(crate) fn direction_bracket_added(a: &Vec3, coef: f64, b: &Vec3) -> Vec3 {
     b + a.cross(b) * coef
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::small_angle::Series;
+
+    /// Links moved two at a time are moved as one at a time, to the bit, for an odd and an
+    /// even count and from any first generator.
+    #[test]
+    fn links_in_pairs_move_as_links_alone() {
+        let v = |k: usize, j: usize| ((k * 7 + j) as f64 * 1.618).sin();
+        let link = |k: usize| LinkState {
+            q: Vec3::new(v(k, 0), v(k, 1), v(k, 2)).normalize(),
+            omega: Vec3::new(v(k, 3), v(k, 4), v(k, 5)),
+        };
+        let mut rates = Rates::with_links(9);
+        for k in 0..9 {
+            rates.q_generator[k] = Vec3::new(v(k, 6), v(k, 7), v(k, 8)) * 10f64.powi(k as i32 % 4);
+            rates.link_omega_dot[k] = Vec3::new(v(k, 9), v(k, 10), v(k, 11));
+        }
+        for (first, n) in [(0, 1), (0, 2), (1, 5), (3, 6), (0, 9)] {
+            let from: Vec<LinkState> = (0..n).map(link).collect();
+            let mut out = vec![link(99); n];
+            rates.move_links::<Series>(first, &from, 0.37e-3, &mut out);
+            for (k, (o, f)) in out.iter().zip(&from).enumerate() {
+                let q = Series::move_direction(&f.q, &rates.q_generator[first + k], 0.37e-3);
+                let omega = f.omega + rates.link_omega_dot[first + k] * 0.37e-3;
+                for (a, b) in
+                    o.q.iter()
+                        .chain(o.omega.iter())
+                        .zip(q.iter().chain(omega.iter()))
+                {
+                    assert_eq!(a.to_bits(), b.to_bits(), "link {k} of {n} from {first}");
+                }
+            }
+        }
+    }
 }

@@ -35,6 +35,8 @@ use std::fmt::Debug;
 use slung_geometry::{project_tangent, Mat3, Vec3};
 use slung_plant::LinkState;
 
+use crate::lanes::{Lanes, Vec3Lanes};
+
 /// 1/6, the weight of RK4's combination, multiplied: a division per component was a
 /// visible share of the step (the divider is slow; 1/6 rounded costs at most an ulp).
 const SIXTH: f64 = 1.0 / 6.0;
@@ -46,6 +48,9 @@ pub(crate) trait So3Maps {
     fn exp_so3(u: &Vec3) -> Mat3;
     /// The action of exp(û) on a direction q ∈ S².
     fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3;
+    /// [`exp_s2`](Self::exp_s2) of two problems, one per lane, each lane the bits of its
+    /// problem alone.
+    fn exp_s2_lanes(u: &Vec3Lanes, q: &Vec3Lanes) -> Vec3Lanes;
 
     /// A body-trivialised rotation moved by u = scale·k: R = R⁰ exp(û) (Ṙ = RΩ̂).
     #[inline]
@@ -57,6 +62,12 @@ pub(crate) trait So3Maps {
     #[inline]
     fn move_direction(q: &Vec3, k: &Vec3, scale: f64) -> Vec3 {
         Self::exp_s2(&(k * scale), q)
+    }
+
+    /// [`move_direction`](Self::move_direction) of two links, one per lane.
+    #[inline]
+    fn move_directions(q: &Vec3Lanes, k: &Vec3Lanes, scale: f64) -> Vec3Lanes {
+        Self::exp_s2_lanes(&k.scale(Lanes::splat(scale)), q)
     }
 }
 

@@ -10,8 +10,11 @@
 //! term, first omitted term < 2.5e-21: far below one ulp of the coefficients either way.
 //! The unit tests compare with the closed forms of `slung_geometry`.
 
+use std::ops::{Add, Mul};
+
 use slung_geometry::{Mat3, Vec3};
 
+use crate::lanes::{Lanes, Vec3Lanes};
 use crate::rkmk4::So3Maps;
 
 /// The maps of the analytic plants' integrator: these series below [`SERIES_LIMIT`], the closed
@@ -28,6 +31,10 @@ impl So3Maps for Series {
     fn exp_s2(u: &Vec3, q: &Vec3) -> Vec3 {
         exp_s2_small(u, q)
     }
+    #[inline]
+    fn exp_s2_lanes(u: &Vec3Lanes, q: &Vec3Lanes) -> Vec3Lanes {
+        exp_s2_small_lanes(u, q)
+    }
 }
 
 /// θ² below which the series are used.
@@ -38,29 +45,65 @@ const SERIES_LIMIT: f64 = 1e-2;
 /// series' (it is the usual case: θ = c h ‖ω‖ ≈ 1e-3 at 1 ms and 1 rad/s).
 const SHORT_SERIES_LIMIT: f64 = 1e-4;
 
-/// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 < SERIES_LIMIT, Horner form (the
+/// A number the series are evaluated in: one f64, or one of each of two problems
+/// ([`Lanes`]), so that both are the same formula, operation for operation.
+trait SeriesNumber: Copy + Add<Output = Self> + Mul<Output = Self> {
+    /// A coefficient of the series (in every lane).
+    fn constant(c: f64) -> Self;
+}
+
+impl SeriesNumber for f64 {
+    #[inline(always)]
+    fn constant(c: f64) -> f64 {
+        c
+    }
+}
+
+impl SeriesNumber for Lanes {
+    #[inline(always)]
+    fn constant(c: f64) -> Lanes {
+        Lanes::splat(c)
+    }
+}
+
+/// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 < SHORT_SERIES_LIMIT, Horner form (the
 /// coefficients are folded at compile time, so no division is left).
+#[inline(always)]
+fn short_series<T: SeriesNumber>(t2: T) -> (T, T, T) {
+    let k = T::constant;
+    let a = k(1.0) + t2 * (k(-1.0 / 2.0) + t2 * (k(1.0 / 24.0) + t2 * k(-1.0 / 720.0)));
+    let b = k(1.0) + t2 * (k(-1.0 / 6.0) + t2 * (k(1.0 / 120.0) + t2 * k(-1.0 / 5040.0)));
+    let c = k(1.0 / 2.0) + t2 * (k(-1.0 / 24.0) + t2 * (k(1.0 / 720.0) + t2 * k(-1.0 / 40320.0)));
+    (a, b, c)
+}
+
+/// The same for SHORT_SERIES_LIMIT ≤ t2 < SERIES_LIMIT, to the θ¹⁰ term.
+#[inline(always)]
+fn long_series<T: SeriesNumber>(t2: T) -> (T, T, T) {
+    let k = T::constant;
+    let a = k(1.0)
+        + t2 * (k(-1.0 / 2.0)
+            + t2 * (k(1.0 / 24.0)
+                + t2 * (k(-1.0 / 720.0) + t2 * (k(1.0 / 40320.0) + t2 * k(-1.0 / 3628800.0)))));
+    let b = k(1.0)
+        + t2 * (k(-1.0 / 6.0)
+            + t2 * (k(1.0 / 120.0)
+                + t2 * (k(-1.0 / 5040.0) + t2 * (k(1.0 / 362880.0) + t2 * k(-1.0 / 39916800.0)))));
+    let c = k(1.0 / 2.0)
+        + t2 * (k(-1.0 / 24.0)
+            + t2 * (k(1.0 / 720.0)
+                + t2 * (k(-1.0 / 40320.0)
+                    + t2 * (k(1.0 / 3628800.0) + t2 * k(-1.0 / 479001600.0)))));
+    (a, b, c)
+}
+
+/// (cos θ, sin θ/θ, (1 − cos θ)/θ²) for θ² = t2 < SERIES_LIMIT.
 #[inline]
 fn series_coefficients(t2: f64) -> (f64, f64, f64) {
     if t2 < SHORT_SERIES_LIMIT {
-        let a = 1.0 + t2 * (-1.0 / 2.0 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0)));
-        let b = 1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0)));
-        let c = 1.0 / 2.0 + t2 * (-1.0 / 24.0 + t2 * (1.0 / 720.0 + t2 * (-1.0 / 40320.0)));
-        return (a, b, c);
+        return short_series(t2);
     }
-    let a = 1.0
-        + t2 * (-1.0 / 2.0
-            + t2 * (1.0 / 24.0
-                + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 + t2 * (-1.0 / 3628800.0)))));
-    let b = 1.0
-        + t2 * (-1.0 / 6.0
-            + t2 * (1.0 / 120.0
-                + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0 + t2 * (-1.0 / 39916800.0)))));
-    let c = 1.0 / 2.0
-        + t2 * (-1.0 / 24.0
-            + t2 * (1.0 / 720.0
-                + t2 * (-1.0 / 40320.0 + t2 * (1.0 / 3628800.0 + t2 * (-1.0 / 479001600.0)))));
-    (a, b, c)
+    long_series(t2)
 }
 
 /// `slung_geometry::rodrigues_coefficients` for θ² = t2 ≥ SERIES_LIMIT (libm), out of
@@ -88,6 +131,22 @@ fn coefficients(t2: f64) -> (f64, f64, f64) {
 pub(crate) fn exp_s2_small(u: &Vec3, q: &Vec3) -> Vec3 {
     let (a, b, c) = coefficients(u.norm_squared());
     q * a + u.cross(q) * b + u * (u.dot(q) * c)
+}
+
+/// [`exp_s2_small`] of two problems, one per lane, each lane the bits of its problem
+/// alone: the same formula in [`Lanes`] where both angles take the short series (an RK
+/// stage's angles almost always do), lane by lane otherwise.
+#[inline]
+pub(crate) fn exp_s2_small_lanes(u: &Vec3Lanes, q: &Vec3Lanes) -> Vec3Lanes {
+    let t2 = u.norm_squared();
+    let [t0, t1] = t2.to_array();
+    let (a, b, c) = if t0 < SHORT_SERIES_LIMIT && t1 < SHORT_SERIES_LIMIT {
+        short_series(t2)
+    } else {
+        let ((a0, b0, c0), (a1, b1, c1)) = (coefficients(t0), coefficients(t1));
+        (Lanes::new(a0, a1), Lanes::new(b0, b1), Lanes::new(c0, c1))
+    };
+    q.scale(a) + u.cross(q).scale(b) + u.scale(u.dot(q) * c)
 }
 
 /// exp(x̂) = I + b x̂ + c x̂², with x̂² = x xᵀ − θ²I and 1 − cθ² = cos θ = a: the entries
@@ -136,6 +195,34 @@ mod tests {
                 "{u:?}"
             );
             assert!((exp_so3_small(&u) - exp_so3(&u)).norm() < 6e-16, "{u:?}");
+        }
+    }
+
+    /// Each lane of the two-link map is the one-link map's bits, whichever branch each
+    /// lane's angle takes (both short, both long, one beyond the series, mixed).
+    #[test]
+    fn lanes_give_each_link_its_own_bits() {
+        let v: Vec<(Vec3, Vec3)> = vectors().collect();
+        let bits = |a: Vec3, b: Vec3| {
+            a.iter()
+                .zip(b.iter())
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        };
+        for (i, &(u0, w0)) in v.iter().enumerate() {
+            for j in [(i + 1) % v.len(), (i * 37 + 11) % v.len()] {
+                let (u1, w1) = v[j];
+                let (q0, q1) = (w0.normalize(), w1.normalize());
+                let moved =
+                    exp_s2_small_lanes(&Vec3Lanes::new(&u0, &u1), &Vec3Lanes::new(&q0, &q1));
+                assert!(
+                    bits(moved.lane(0), exp_s2_small(&u0, &q0)),
+                    "{u0:?} beside {u1:?}"
+                );
+                assert!(
+                    bits(moved.lane(1), exp_s2_small(&u1, &q1)),
+                    "{u1:?} beside {u0:?}"
+                );
+            }
         }
     }
 
