@@ -22,7 +22,7 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use slung_geometry::Vec3;
+use slung_geometry::{Mat3, Vec3};
 use wide::f64x2;
 
 /// One f64 of each of two problems, in one SSE2 register on x86-64 (every x86-64
@@ -173,6 +173,50 @@ impl Sub for Vec3Lanes {
     }
 }
 
+/// One 3×3 matrix of each of two problems, by entry: `m[i][j]` is row i, column j.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Mat3Lanes {
+    pub m: [[Lanes; 3]; 3],
+}
+
+impl Mat3Lanes {
+    #[inline(always)]
+    pub fn new(a: &Mat3, b: &Mat3) -> Self {
+        Self {
+            m: std::array::from_fn(|i| std::array::from_fn(|j| Lanes::new(a[(i, j)], b[(i, j)]))),
+        }
+    }
+
+    /// Lane `l` as a matrix.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> Mat3 {
+        Mat3::from_fn(|i, j| self.m[i][j].lane(l))
+    }
+
+    /// A B, as nalgebra sums it (column by column, `gemv`): (A_i0 B_0j + A_i1 B_1j) + A_i2 B_2j.
+    #[inline(always)]
+    pub fn mul(&self, b: &Self) -> Self {
+        let (a, b) = (&self.m, &b.m);
+        Self {
+            m: std::array::from_fn(|i| {
+                std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+            }),
+        }
+    }
+
+    /// A v, as nalgebra sums it: (A_i0 v_0 + A_i1 v_1) + A_i2 v_2.
+    #[inline(always)]
+    pub fn mul_vec(&self, v: &Vec3Lanes) -> Vec3Lanes {
+        let a = &self.m;
+        let row = |i: usize| a[i][0] * v.x + a[i][1] * v.y + a[i][2] * v.z;
+        Vec3Lanes {
+            x: row(0),
+            y: row(1),
+            z: row(2),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,6 +249,25 @@ mod tests {
             prop_assert!(same_bits(&(p + q).lane(1), &(c + d)));
             prop_assert!(same_bits(&(p - q).lane(0), &(a - b)));
             prop_assert_eq!((st / Lanes::new(t, s)).lane(1).to_bits(), (t / s).to_bits());
+        }
+    }
+
+    fn m3() -> impl Strategy<Value = Mat3> {
+        proptest::collection::vec(-1e3..1e3f64, 9).prop_map(Mat3::from_iterator)
+    }
+
+    proptest! {
+        /// Each lane of the matrix products gives nalgebra's bits.
+        #[test]
+        fn matrix_lanes_are_nalgebra_to_the_bit(a in m3(), b in m3(), c in m3(), d in m3(), u in v3(), v in v3()) {
+            let bits = |x: &Mat3, y: &Mat3| x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits());
+            let (p, q) = (Mat3Lanes::new(&a, &c), Mat3Lanes::new(&b, &d));
+            prop_assert!(bits(&p.lane(0), &a) && bits(&p.lane(1), &c));
+            prop_assert!(bits(&p.mul(&q).lane(0), &(a * b)));
+            prop_assert!(bits(&p.mul(&q).lane(1), &(c * d)));
+            let w = Vec3Lanes::new(&u, &v);
+            prop_assert!(same_bits(&p.mul_vec(&w).lane(0), &(a * u)));
+            prop_assert!(same_bits(&p.mul_vec(&w).lane(1), &(c * v)));
         }
     }
 

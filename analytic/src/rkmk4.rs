@@ -35,7 +35,7 @@ use std::fmt::Debug;
 use slung_geometry::{project_tangent, Mat3, Vec3};
 use slung_plant::LinkState;
 
-use crate::lanes::{Lanes, Vec3Lanes};
+use crate::lanes::{Lanes, Mat3Lanes, Vec3Lanes};
 
 /// 1/6, the weight of RK4's combination, multiplied: a division per component was a
 /// visible share of the step (the divider is slow; 1/6 rounded costs at most an ulp).
@@ -51,6 +51,8 @@ pub(crate) trait So3Maps {
     /// [`exp_s2`](Self::exp_s2) of two problems, one per lane, each lane the bits of its
     /// problem alone.
     fn exp_s2_lanes(u: &Vec3Lanes, q: &Vec3Lanes) -> Vec3Lanes;
+    /// [`exp_so3`](Self::exp_so3) of two problems, one per lane.
+    fn exp_so3_lanes(u: &Vec3Lanes) -> Mat3Lanes;
 
     /// A body-trivialised rotation moved by u = scale·k: R = R⁰ exp(û) (Ṙ = RΩ̂).
     #[inline]
@@ -62,6 +64,12 @@ pub(crate) trait So3Maps {
     #[inline]
     fn move_direction(q: &Vec3, k: &Vec3, scale: f64) -> Vec3 {
         Self::exp_s2(&(k * scale), q)
+    }
+
+    /// [`move_rotation`](Self::move_rotation) of two rotations, one per lane.
+    #[inline]
+    fn move_rotations(r: &Mat3Lanes, k: &Vec3Lanes, scale: f64) -> Mat3Lanes {
+        r.mul(&Self::exp_so3_lanes(&k.scale(Lanes::splat(scale))))
     }
 
     /// [`move_direction`](Self::move_direction) of two links, one per lane.

@@ -14,7 +14,7 @@ use std::ops::{Add, Mul};
 
 use slung_geometry::{Mat3, Vec3};
 
-use crate::lanes::{Lanes, Vec3Lanes};
+use crate::lanes::{Lanes, Mat3Lanes, Vec3Lanes};
 use crate::rkmk4::So3Maps;
 
 /// The maps of the analytic plants' integrator: these series below [`SERIES_LIMIT`], the closed
@@ -34,6 +34,10 @@ impl So3Maps for Series {
     #[inline]
     fn exp_s2_lanes(u: &Vec3Lanes, q: &Vec3Lanes) -> Vec3Lanes {
         exp_s2_small_lanes(u, q)
+    }
+    #[inline]
+    fn exp_so3_lanes(u: &Vec3Lanes) -> Mat3Lanes {
+        exp_so3_small_lanes(u)
     }
 }
 
@@ -134,19 +138,40 @@ pub(crate) fn exp_s2_small(u: &Vec3, q: &Vec3) -> Vec3 {
 }
 
 /// [`exp_s2_small`] of two problems, one per lane, each lane the bits of its problem
-/// alone: the same formula in [`Lanes`] where both angles take the short series (an RK
-/// stage's angles almost always do), lane by lane otherwise.
+/// alone: the same formula in [`Lanes`].
 #[inline]
 pub(crate) fn exp_s2_small_lanes(u: &Vec3Lanes, q: &Vec3Lanes) -> Vec3Lanes {
-    let t2 = u.norm_squared();
-    let [t0, t1] = t2.to_array();
-    let (a, b, c) = if t0 < SHORT_SERIES_LIMIT && t1 < SHORT_SERIES_LIMIT {
-        short_series(t2)
-    } else {
-        let ((a0, b0, c0), (a1, b1, c1)) = (coefficients(t0), coefficients(t1));
-        (Lanes::new(a0, a1), Lanes::new(b0, b1), Lanes::new(c0, c1))
-    };
+    let (a, b, c) = coefficients_lanes(u.norm_squared());
     q.scale(a) + u.cross(q).scale(b) + u.scale(u.dot(q) * c)
+}
+
+/// [`exp_so3_small`] of two problems, one per lane, each lane the bits of its problem
+/// alone (as [`exp_s2_small_lanes`]).
+#[inline]
+pub(crate) fn exp_so3_small_lanes(x: &Vec3Lanes) -> Mat3Lanes {
+    let (a, b, c) = coefficients_lanes(x.norm_squared());
+    let cx = x.scale(c);
+    let bx = x.scale(b);
+    let (xy, xz, yz) = (cx.x * x.y, cx.x * x.z, cx.y * x.z);
+    Mat3Lanes {
+        m: [
+            [a + cx.x * x.x, xy - bx.z, xz + bx.y],
+            [xy + bx.z, a + cx.y * x.y, yz - bx.x],
+            [xz - bx.y, yz + bx.x, a + cx.z * x.z],
+        ],
+    }
+}
+
+/// The coefficients of two angles θ² = t2, one per lane: the short series in [`Lanes`]
+/// where both take it (an RK stage's angles almost always do), lane by lane otherwise.
+#[inline(always)]
+fn coefficients_lanes(t2: Lanes) -> (Lanes, Lanes, Lanes) {
+    let [t0, t1] = t2.to_array();
+    if t0 < SHORT_SERIES_LIMIT && t1 < SHORT_SERIES_LIMIT {
+        return short_series(t2);
+    }
+    let ((a0, b0, c0), (a1, b1, c1)) = (coefficients(t0), coefficients(t1));
+    (Lanes::new(a0, a1), Lanes::new(b0, b1), Lanes::new(c0, c1))
 }
 
 /// exp(x̂) = I + b x̂ + c x̂², with x̂² = x xᵀ − θ²I and 1 − cθ² = cos θ = a: the entries

@@ -21,7 +21,7 @@ use slung_geometry::{hat, Vec3};
 use slung_models::GRAVITY;
 use slung_plant::AssemblyState;
 
-use super::prepared::{Flat, Prepared};
+use super::prepared::{vehicle_velocity, Flat, Prepared};
 use crate::sphere::tangent_basis;
 
 /// Scratch of the dense solve.
@@ -180,6 +180,9 @@ impl Dense {
         for g in 0..self.s.len() {
             let beta = nalgebra::Vector2::new(sol[6 + 2 * g], sol[7 + 2 * g]);
             out.link_omega_dot[g] = self.s[g] * beta;
+        }
+        for (i, v) in out.vehicle_velocity.iter_mut().enumerate() {
+            *v = vehicle_velocity(p, state, i);
         }
         sol.iter().all(|v| v.is_finite())
     }

@@ -8,6 +8,7 @@ use slung_plant::{AssemblyState, Input, LinkState, PlantError};
 
 use super::accelerations::AssemblyField;
 use super::prepared::Flat;
+use crate::lanes::{Lanes, Mat3Lanes, Vec3Lanes};
 use crate::rates::rotation_bracket_added;
 use crate::rkmk4::{LieGroupState, Rkmk4, So3Maps};
 use crate::small_angle::Series;
@@ -95,33 +96,17 @@ impl LieGroupState for AssemblyState {
         std::mem::swap(&mut tree.link_omega_dot, &mut flat.link_omega_dot);
         let prepared = &field.prepared;
         let mut power = 0.0;
-        let mut first = 0;
-        for (i, (c, carrier)) in state
-            .carriers
-            .iter()
-            .zip(&prepared.model.carriers)
-            .enumerate()
-        {
+        for (i, c) in state.carriers.iter().enumerate() {
             out.vehicle_r_generator[i] = c.omega;
             out.vehicle_omega_dot[i] = flat.vehicle_angular_acceleration[i];
-            // ẋᵢ = v₀ + R₀(Ω₀ × ρᵢ) − Σⱼ l_ij q̇_ij (eq. `xi`), for the power of Fᵢ. The
-            // generator of each link is its ω as the state holds it (see `Rates`). Index
-            // loops over slices of one length, which the compiler checks once.
-            let mut v = p.v + p.r * p.omega.cross(&carrier.attachment);
-            let n = c.links.len();
-            let (links, generators, lengths) = (
-                &c.links[..n],
-                &mut tree.q_generator[first..first + n],
-                &prepared.length[first..first + n],
-            );
-            for k in 0..n {
-                let l = &links[k];
-                generators[k] = l.omega;
-                v -= l.omega.cross(&l.q) * lengths[k];
+            // The generator of each link is its ω as the state holds it (see `Rates`).
+            let first = prepared.offsets[i];
+            let generators = &mut tree.q_generator[first..first + c.links.len()];
+            for (g, l) in generators.iter_mut().zip(&c.links) {
+                *g = l.omega;
             }
-            first += n;
-            // Fᵢ = −fᵢRᵢe₃ + Δ_xi, as the solve applied it.
-            power += field.force[i].dot(&v) + field.moment[i].dot(&c.omega);
+            // Fᵢ = −fᵢRᵢe₃ + Δ_xi, as the solve applied it, at the ẋᵢ the solve summed.
+            power += field.force[i].dot(&flat.vehicle_velocity[i]) + field.moment[i].dot(&c.omega);
         }
         tree.power = power;
         Ok(())
@@ -142,15 +127,38 @@ impl LieGroupState for AssemblyState {
     fn apply(&self, k: &AssemblyRates, scale: f64, out: &mut AssemblyState) {
         let tree = &k.payload_and_links;
         tree.move_body::<Series>(&self.payload, scale, &mut out.payload);
-        let mut g = 0;
-        for (i, (bc, oc)) in self
-            .carriers
-            .iter()
-            .zip(out.carriers.iter_mut())
-            .enumerate()
+        // The vehicles' attitudes two at a time, one per lane (`lanes.rs`; each lane the
+        // bits of its vehicle alone), an odd one alone.
+        let n = self.carriers.len();
+        let (from, to) = (&self.carriers[..], &mut out.carriers[..n]);
+        let (generators, omega_dots) = (&k.vehicle_r_generator[..n], &k.vehicle_omega_dot[..n]);
+        let s = Lanes::splat(scale);
+        let mut to_pairs = to.chunks_exact_mut(2);
+        for (((o, f), g), wd) in (&mut to_pairs)
+            .zip(from.chunks_exact(2))
+            .zip(generators.chunks_exact(2))
+            .zip(omega_dots.chunks_exact(2))
         {
-            oc.r = Series::move_rotation(&bc.r, &k.vehicle_r_generator[i], scale);
-            oc.omega = bc.omega + k.vehicle_omega_dot[i] * scale;
+            let r = Series::move_rotations(
+                &Mat3Lanes::new(&f[0].r, &f[1].r),
+                &Vec3Lanes::new(&g[0], &g[1]),
+                scale,
+            );
+            let omega =
+                Vec3Lanes::new(&f[0].omega, &f[1].omega) + Vec3Lanes::new(&wd[0], &wd[1]).scale(s);
+            for (lane, o) in o.iter_mut().enumerate() {
+                o.r = r.lane(lane);
+                o.omega = omega.lane(lane);
+            }
+        }
+        let paired = n - n % 2;
+        for (i, o) in (paired..n).zip(to_pairs.into_remainder()) {
+            let f = &from[i];
+            o.r = Series::move_rotation(&f.r, &generators[i], scale);
+            o.omega = f.omega + omega_dots[i] * scale;
+        }
+        let mut g = 0;
+        for (bc, oc) in self.carriers.iter().zip(out.carriers.iter_mut()) {
             tree.move_links::<Series>(g, &bc.links, scale, &mut oc.links);
             g += bc.links.len();
         }

@@ -5,6 +5,8 @@ use slung_geometry::{Mat3, Vec3};
 use slung_models::PayloadAssembly;
 use slung_plant::{AssemblyDisturbance, AssemblyState, Input, PlantError};
 
+use crate::lanes::{Mat3Lanes, Vec3Lanes};
+
 /// The model with its constant data: link offsets into the flat link arrays, the inverse
 /// vehicle inertias, the per-link masses and lengths.
 #[derive(Clone, Debug)]
@@ -20,6 +22,8 @@ pub(crate) struct Prepared {
     pub length: Vec<f64>,
     /// Per link (flat): 1/l_ij, 1/m.
     pub inv_length: Vec<f64>,
+    /// Jᵢ and Jᵢ⁻¹ of vehicles 2k and 2k + 1, one per lane (`vehicle_attitudes`).
+    pub vehicle_inertia_pairs: Vec<(Mat3Lanes, Mat3Lanes)>,
 }
 
 impl Prepared {
@@ -55,6 +59,15 @@ impl Prepared {
             }
         }
         let inv_length = length.iter().map(|l| 1.0 / l).collect();
+        let vehicle_inertia_pairs = model
+            .carriers
+            .chunks_exact(2)
+            .zip(vehicle_inertia_inv.chunks_exact(2))
+            .map(|(c, inv)| {
+                let (ja, jb) = (&c[0].quadrotor.inertia, &c[1].quadrotor.inertia);
+                (Mat3Lanes::new(ja, jb), Mat3Lanes::new(&inv[0], &inv[1]))
+            })
+            .collect();
         Ok(Self {
             model,
             offsets,
@@ -62,6 +75,7 @@ impl Prepared {
             inv_mass_above,
             length,
             inv_length,
+            vehicle_inertia_pairs,
         })
     }
 
@@ -151,6 +165,9 @@ pub(crate) struct Flat {
     pub vehicle_angular_acceleration: Vec<Vec3>,
     /// ω̇_ij, inertial.
     pub link_omega_dot: Vec<Vec3>,
+    /// ẋᵢ, inertial (for the power of Fᵢ): the structured solve forms every q̇_ij on its
+    /// way, so it sums them here instead of the evaluation forming them again.
+    pub vehicle_velocity: Vec<Vec3>,
 }
 
 impl Flat {
@@ -158,6 +175,7 @@ impl Flat {
         Self {
             vehicle_angular_acceleration: vec![Vec3::zeros(); p.model.carriers.len()],
             link_omega_dot: vec![Vec3::zeros(); p.link_count()],
+            vehicle_velocity: vec![Vec3::zeros(); p.model.carriers.len()],
             ..Default::default()
         }
     }
@@ -179,6 +197,20 @@ pub(crate) fn vehicle_forces(
     }
 }
 
+/// ẋᵢ = v₀ + R₀(Ω₀ × ρᵢ) − Σⱼ l_ij q̇_ij (eq. `xi`), q̇_ij = ω_ij × q_ij, inertial: the
+/// velocity of vehicle i. The structured solve's paired cables sum the same terms in the
+/// same order as they eliminate (`structured::eliminate`).
+pub(crate) fn vehicle_velocity(p: &Prepared, state: &AssemblyState, i: usize) -> Vec3 {
+    let pay = &state.payload;
+    let mut v = pay.v + pay.r * pay.omega.cross(&p.model.carriers[i].attachment);
+    let first = p.offsets[i];
+    let links = &state.carriers[i].links;
+    for (l, length) in links.iter().zip(&p.length[first..first + links.len()]) {
+        v -= l.omega.cross(&l.q) * *length;
+    }
+    v
+}
+
 /// The attitude equation of every vehicle, Jᵢ Ω̇ᵢ + Ωᵢ × JᵢΩᵢ = Mᵢ + Δ_Ri (EOMM4 with
 /// the dot that the print lacks). The cable joins the centre of mass, so no cable force
 /// has a moment on the vehicle and this decouples exactly. `moment`: Mᵢ + Δ_Ri
@@ -189,8 +221,21 @@ pub(crate) fn vehicle_attitudes(
     moment: &[Vec3],
     out: &mut [Vec3],
 ) {
-    for (i, c) in state.carriers.iter().enumerate() {
+    let n = p.model.carriers.len();
+    let (carriers, moment, out) = (&state.carriers[..n], &moment[..n], &mut out[..n]);
+    // Two vehicles at a time, one per lane (`lanes.rs`; each lane the bits of its vehicle
+    // alone), an odd one alone.
+    for (k, (inertia, inverse)) in p.vehicle_inertia_pairs.iter().enumerate() {
+        let (a, b) = (2 * k, 2 * k + 1);
+        let omega = Vec3Lanes::new(&carriers[a].omega, &carriers[b].omega);
+        let m = Vec3Lanes::new(&moment[a], &moment[b]);
+        let omega_dot = inverse.mul_vec(&(m - omega.cross(&inertia.mul_vec(&omega))));
+        out[a] = omega_dot.lane(0);
+        out[b] = omega_dot.lane(1);
+    }
+    for i in 2 * p.vehicle_inertia_pairs.len()..n {
         let j = &p.model.carriers[i].quadrotor.inertia;
-        out[i] = p.vehicle_inertia_inv[i] * (moment[i] - c.omega.cross(&(j * c.omega)));
+        let omega = carriers[i].omega;
+        out[i] = p.vehicle_inertia_inv[i] * (moment[i] - omega.cross(&(j * omega)));
     }
 }

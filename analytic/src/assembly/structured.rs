@@ -31,9 +31,9 @@ use slung_geometry::{hat, Vec3};
 use slung_models::GRAVITY;
 use slung_plant::{AssemblyState, LinkState};
 
-use super::prepared::{Flat, Prepared};
+use super::prepared::{vehicle_velocity, Flat, Prepared};
 use crate::chain_joint_force::{ChainEnd, JointForceSolver};
-use crate::lanes::{Lanes, Vec3Lanes};
+use crate::lanes::{Lanes, Mat3Lanes, Vec3Lanes};
 
 /// The model's constants of tension row k of two cables side by side (rod k + 1, from
 /// point k to point k + 1), kept together so that a pair's rows are one slice (one bounds
@@ -208,16 +208,30 @@ impl Structured {
         let g_body = r0.transpose() * ge3;
 
         // Every point-mass cable's tension system, assembled and eliminated, two cables
-        // at a time.
+        // at a time; on the way, each vehicle's velocity ẋᵢ = v₀ + R₀(Ω₀ × ρᵢ) − Σⱼ l_ij q̇_ij
+        // (eq. `xi`, as `vehicle_velocity` sums it), for the power.
+        let (v0, r0_lanes, w0_lanes) = (
+            Vec3Lanes::splat(&pay.v),
+            Mat3Lanes::new(&r0, &r0),
+            Vec3Lanes::splat(&w0),
+        );
         for pair in &mut self.pairs {
             let [a, b] = pair.cables;
             let cable_force = Vec3Lanes::new(&force[a], &force[b]);
+            let rho = Vec3Lanes::new(
+                &p.model.carriers[a].attachment,
+                &p.model.carriers[b].attachment,
+            );
+            let mut velocity = v0 + r0_lanes.mul_vec(&w0_lanes.cross(&rho));
             eliminate(
                 [&carriers[a].links, &carriers[b].links],
                 &cable_force,
                 &pair.rows,
                 &mut pair.eliminated,
+                &mut velocity,
             );
+            out.vehicle_velocity[a] = velocity.lane(0);
+            out.vehicle_velocity[b] = velocity.lane(1);
         }
 
         // The payload system in its body frame, unknowns a = R₀ᵀẍ₀ and Ω̇₀. The payload
@@ -251,6 +265,7 @@ impl Structured {
                 if joints.solve(links, &force[i]).is_err() {
                     return false;
                 }
+                out.vehicle_velocity[i] = vehicle_velocity(p, state, i);
                 let (sigma, m) = joints.payload_force();
                 let m_b = r0.tr_mul(&(m * r0));
                 let f_b = r0.tr_mul(&sigma) - m_b * centripetal;
@@ -352,7 +367,7 @@ impl Structured {
 }
 
 /// Assembles and Thomas-eliminates the tension systems of two cables of n links, one per
-/// lane, into `eliminated`.
+/// lane, into `eliminated`, and subtracts every l_k q̇_k from `velocity` in link order.
 ///
 /// Rows k = 0…n−1 (rod k+1): point k above, point k+1 below (k+1 = n is the attachment,
 /// whose acceleration is not an unknown of this system). The diagonal
@@ -365,6 +380,7 @@ fn eliminate(
     force: &Vec3Lanes,
     rows: &[RowConstants],
     eliminated: &mut [EliminatedRow],
+    velocity: &mut Vec3Lanes,
 ) {
     let n = rows.len();
     let [la, lb] = links;
@@ -376,7 +392,9 @@ fn eliminate(
         let row = &rows[k];
         let omega = Vec3Lanes::new(&la[k].omega, &lb[k].omega);
         // r_k = −l_k‖ω_k × q_k‖² (l‖q̇‖², the rod's centripetal term) …
-        let mut r = -row.length * omega.cross(&q).norm_squared();
+        let q_dot = omega.cross(&q);
+        let mut r = -row.length * q_dot.norm_squared();
+        *velocity = *velocity - q_dot.scale(row.length);
         let (s_k, q_below) = if k + 1 < n {
             let q_below = Vec3Lanes::new(&la[k + 1].q, &lb[k + 1].q);
             (q.dot(&q_below) * row.inv_below, q_below)
@@ -632,7 +650,8 @@ mod tests {
             let mut eliminated = vec![EliminatedRow::default(); 4];
             let force = Vec3Lanes::new(&fa, f_other);
             let att = Vec3Lanes::new(&att_a, att_other);
-            eliminate([&a, other], &force, rows, &mut eliminated);
+            let mut velocity = Vec3Lanes::splat(&Vec3::zeros());
+            eliminate([&a, other], &force, rows, &mut eliminated, &mut velocity);
             let mut omega_dot = [Vec3::zeros(); 4];
             back_substitute([&a, other], &force, &att, rows, &mut eliminated, |k, w| {
                 omega_dot[k] = w.lane(0)
@@ -645,6 +664,50 @@ mod tests {
             (tensions, bits)
         };
         assert_eq!(solve(&b, &fb, &att_b), solve(&a, &fa, &att_a));
+    }
+
+    /// The vehicle velocities the solve sums on its way, paired cables and a cable with
+    /// link inertia alike, are `vehicle_velocity`'s to the bit (so the power is).
+    #[test]
+    fn the_solve_sums_each_vehicle_velocity_as_alone() {
+        let links = [
+            (3, false),
+            (5, false),
+            (3, true),
+            (3, false),
+            (5, false),
+            (5, false),
+            (2, false),
+        ];
+        let p = Prepared::new(model(&links)).unwrap();
+        let mut s = Structured::new(&p);
+        let mut state = AssemblyState::hanging(&p.model, Vec3::new(0.1, -0.2, 0.3));
+        let w = |k: usize| Vec3::new((k as f64 * 0.7).sin(), (k as f64 * 1.3).cos(), 0.4);
+        state.payload.v = w(1);
+        state.payload.omega = w(2) * 0.3;
+        state.payload.r = slung_geometry::exp_so3(&w(3));
+        let mut k = 4;
+        for c in &mut state.carriers {
+            for l in &mut c.links {
+                l.q = (l.q + w(k) * 0.2).normalize();
+                l.omega = l.q.cross(&w(k + 100));
+                k += 1;
+            }
+        }
+        let force: Vec<Vec3> = (0..links.len())
+            .map(|i| w(200 + i) - Vec3::z() * 8.0)
+            .collect();
+        let mut out = Flat::sized(&p);
+        assert!(s.solve(&p, &state, &force, &mut out));
+        for (i, v) in out.vehicle_velocity.iter().enumerate() {
+            let alone = vehicle_velocity(&p, &state, i);
+            assert!(
+                v.iter()
+                    .zip(alone.iter())
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "vehicle {i}: {v:?} against {alone:?}"
+            );
+        }
     }
 
     #[test]
