@@ -105,13 +105,52 @@ impl<S: PlantState> ManifoldPlant<S> {
         }
         // Land exactly on t₀ + dt whatever the substep round-off.
         self.state.set_time(t0 + dt);
+        self.check_reached()
+    }
+
+    /// [`advance`](Self::advance), but on failure the state and the work are those before
+    /// the call. With one substep the state before it is kept by the stepper
+    /// ([`Rkmk4::undo_step`]), so a step copies no state; with more, `backup` holds it.
+    pub fn advance_or_restore(
+        &mut self,
+        input: &S::Input,
+        dt: f64,
+        backup: &mut S,
+    ) -> Result<(), PlantError> {
+        let work = self.work;
+        if self.substeps > 1 {
+            backup.clone_from(&self.state);
+            let result = self.advance(input, dt);
+            if result.is_err() {
+                std::mem::swap(&mut self.state, backup);
+                self.work = work;
+            }
+            return result;
+        }
+        let t0 = self.state.time();
+        // A failed evaluation leaves the state untouched (`Rkmk4::step`).
+        self.work += self
+            .integrator
+            .step(&mut self.field, &mut self.state, input, dt)
+            .map_err(S::plant_error)?;
+        self.state.set_time(t0 + dt);
+        let result = self.check_reached();
+        if result.is_err() {
+            self.integrator.undo_step(&mut self.state);
+            self.work = work;
+        }
+        result
+    }
+
+    /// The checks of a state a step reached: the screen, then the exact checks only when
+    /// the screen did not pass.
+    fn check_reached(&self) -> Result<(), PlantError> {
         let t = self.state.time();
         let mut screen = Screen::default();
         self.state.screen(&mut screen);
         if screen.passed(t + self.work) {
             return Ok(());
         }
-        // The exact checks, only when the screen did not pass.
         if !self.state.all_finite() || !self.work.is_finite() {
             return Err(PlantError::Diverged {
                 t,

@@ -149,8 +149,16 @@ impl<S: LieGroupState> Rkmk4<S> {
         }
     }
 
+    /// Puts back the state the last step started from (`state` must be the state that
+    /// step returned, and no other step may have run since): a step builds the new state
+    /// in its stage buffer and swaps it with the old one, so the old one is still there.
+    pub fn undo_step(&mut self, state: &mut S) {
+        std::mem::swap(state, &mut self.stage);
+    }
+
     /// Advances `state` by `h` under `input`; returns the work of the inputs and
-    /// disturbances over the step (their power integrated with the same stages).
+    /// disturbances over the step (their power integrated with the same stages). On an
+    /// error `state` is untouched (only the stage buffer is written before the end).
     pub fn step(
         &mut self,
         field: &mut S::Field,

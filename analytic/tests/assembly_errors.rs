@@ -101,6 +101,49 @@ fn divergence_is_an_error_and_leaves_the_state() {
     p.step(&hover(4), 1e-3).unwrap();
 }
 
+/// Whether the failure shows in an evaluation (a thrust whose accelerations overflow: the
+/// state untouched) or only in what a step reached (a moment whose power overflows: the
+/// attitude equations decouple from the cables, so every evaluation is finite and the
+/// work is not), with one substep (the stepper puts the state back) or several (the
+/// plant's copy does), the plant is left as it was before the step.
+#[test]
+fn a_failed_step_leaves_the_state_whichever_check_fails() {
+    let mut seen = Vec::new();
+    for substeps in [1, 3] {
+        for (thrust, moment) in [(f64::MAX, 0.0), (GRAVITY, 1e155)] {
+            let m = thesis_box_4x5();
+            let options = AssemblyOptions {
+                substeps,
+                ..AssemblyOptions::default()
+            };
+            let initial = AssemblyState::hanging(&m, Vec3::zeros());
+            let mut p =
+                AssemblyAnalyticPlant::new(m, initial, AssemblyDisturbance::default(), options)
+                    .unwrap();
+            p.step(&hover(4), 1e-3).unwrap();
+            let (before, work) = (p.assembly_state(), p.work());
+            let mut u = hover(4);
+            u[0].f = thrust;
+            u[0].moment.x = moment;
+            let e = p.step(&u, 1e-3).unwrap_err();
+            assert!(matches!(e, PlantError::Diverged { .. }), "{e}");
+            assert_eq!(p.assembly_state(), before, "{substeps} substeps, {e}");
+            assert_eq!(p.work().to_bits(), work.to_bits());
+            p.step(&hover(4), 1e-3).unwrap();
+            seen.push(err_text(e));
+        }
+    }
+    // Both checks were exercised.
+    assert!(
+        seen.iter().any(|e| e.contains("payload equations")),
+        "{seen:?}"
+    );
+    assert!(
+        seen.iter().any(|e| e.contains("NaN or infinite")),
+        "{seen:?}"
+    );
+}
+
 #[test]
 fn initial_state_is_checked() {
     let m = thesis_box_4x5();

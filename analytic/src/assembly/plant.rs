@@ -37,7 +37,8 @@ impl Default for AssemblyOptions {
 #[derive(Clone, Debug)]
 pub struct AssemblyAnalyticPlant {
     core: ManifoldPlant<AssemblyState>,
-    /// The state before the current step, restored when a step fails.
+    /// The state before the current step, restored when a step fails (with more than one
+    /// substep; with one, the stepper keeps it: `ManifoldPlant::advance_or_restore`).
     backup: AssemblyState,
     options: AssemblyOptions,
 }
@@ -159,13 +160,6 @@ impl Plant for AssemblyAnalyticPlant {
     /// evaluation of the assembly can fail mid-step: a singular payload system).
     fn step(&mut self, inputs: &[Input], dt: f64) -> Result<(), PlantError> {
         self.core.check_step(inputs, dt)?;
-        self.backup.clone_from(&self.core.state);
-        let work = self.core.work;
-        let result = self.core.advance(inputs, dt);
-        if result.is_err() {
-            std::mem::swap(&mut self.core.state, &mut self.backup);
-            self.core.work = work;
-        }
-        result
+        self.core.advance_or_restore(inputs, dt, &mut self.backup)
     }
 }
