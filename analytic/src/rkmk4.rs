@@ -187,11 +187,19 @@ impl<S: LieGroupState> Rkmk4<S> {
         // u = h/6 (k₁ + 2k₂ + 2k₃ + k₄ − (h/2)[k₁, k₄]): the bracket folded into k₄, then
         // the sum combined in place into k₁.
         S::add_bracket(k1, -0.5 * h, k4);
+        // Component by component over each part's numbers (the vectors' own operations,
+        // in their order), so that the loop runs two numbers per SSE2 instruction.
         for (((a, b), c), d) in S::parts_mut(k1)
             .zip(S::parts(k2))
             .zip(S::parts(k3))
             .zip(S::parts(k4))
         {
+            let (a, b, c, d): (&mut [f64], &[f64], &[f64], &[f64]) = (
+                bytemuck::cast_slice_mut(a),
+                bytemuck::cast_slice(b),
+                bytemuck::cast_slice(c),
+                bytemuck::cast_slice(d),
+            );
             for (((a, b), c), d) in a.iter_mut().zip(b).zip(c).zip(d) {
                 *a = (*a + (*b + *c) * 2.0 + *d) * SIXTH;
             }
