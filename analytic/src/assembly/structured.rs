@@ -592,18 +592,20 @@ mod tests {
 
     /// Each point-mass cable is paired with the next unpaired one of its length, in model
     /// order, or with itself; cables with link inertia are in no pair.
+    /// Cables of three lengths, one with link inertia, one length odd in number.
+    const MIXED_CABLES: [(usize, bool); 7] = [
+        (3, false),
+        (5, false),
+        (3, true),
+        (3, false),
+        (5, false),
+        (5, false),
+        (2, false),
+    ];
+
     #[test]
     fn cables_pair_by_length_in_model_order() {
-        let p = Prepared::new(model(&[
-            (3, false),
-            (5, false),
-            (3, true),
-            (3, false),
-            (5, false),
-            (5, false),
-            (2, false),
-        ]))
-        .unwrap();
+        let p = Prepared::new(model(&MIXED_CABLES)).unwrap();
         let s = Structured::new(&p);
         let plan: Vec<_> = s
             .pairs
@@ -670,16 +672,7 @@ mod tests {
     /// link inertia alike, are `vehicle_velocity`'s to the bit (so the power is).
     #[test]
     fn the_solve_sums_each_vehicle_velocity_as_alone() {
-        let links = [
-            (3, false),
-            (5, false),
-            (3, true),
-            (3, false),
-            (5, false),
-            (5, false),
-            (2, false),
-        ];
-        let p = Prepared::new(model(&links)).unwrap();
+        let p = Prepared::new(model(&MIXED_CABLES)).unwrap();
         let mut s = Structured::new(&p);
         let mut state = AssemblyState::hanging(&p.model, Vec3::new(0.1, -0.2, 0.3));
         let w = |k: usize| Vec3::new((k as f64 * 0.7).sin(), (k as f64 * 1.3).cos(), 0.4);
@@ -694,7 +687,7 @@ mod tests {
                 k += 1;
             }
         }
-        let force: Vec<Vec3> = (0..links.len())
+        let force: Vec<Vec3> = (0..MIXED_CABLES.len())
             .map(|i| w(200 + i) - Vec3::z() * 8.0)
             .collect();
         let mut out = Flat::sized(&p);
