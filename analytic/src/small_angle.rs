@@ -81,23 +81,22 @@ fn short_series<T: SeriesNumber>(t2: T) -> (T, T, T) {
     (a, b, c)
 }
 
-/// The same for SHORT_SERIES_LIMIT ≤ t2 < SERIES_LIMIT, to the θ¹⁰ term.
-#[inline(always)]
-fn long_series<T: SeriesNumber>(t2: T) -> (T, T, T) {
-    let k = T::constant;
-    let a = k(1.0)
-        + t2 * (k(-1.0 / 2.0)
-            + t2 * (k(1.0 / 24.0)
-                + t2 * (k(-1.0 / 720.0) + t2 * (k(1.0 / 40320.0) + t2 * k(-1.0 / 3628800.0)))));
-    let b = k(1.0)
-        + t2 * (k(-1.0 / 6.0)
-            + t2 * (k(1.0 / 120.0)
-                + t2 * (k(-1.0 / 5040.0) + t2 * (k(1.0 / 362880.0) + t2 * k(-1.0 / 39916800.0)))));
-    let c = k(1.0 / 2.0)
-        + t2 * (k(-1.0 / 24.0)
-            + t2 * (k(1.0 / 720.0)
-                + t2 * (k(-1.0 / 40320.0)
-                    + t2 * (k(1.0 / 3628800.0) + t2 * k(-1.0 / 479001600.0)))));
+/// The same for SHORT_SERIES_LIMIT ≤ t2 < SERIES_LIMIT, to the θ¹⁰ term (one angle at a
+/// time: a pair of lanes takes it lane by lane, `coefficients_lanes`).
+#[inline]
+fn long_series(t2: f64) -> (f64, f64, f64) {
+    let a = 1.0
+        + t2 * (-1.0 / 2.0
+            + t2 * (1.0 / 24.0
+                + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 + t2 * (-1.0 / 3628800.0)))));
+    let b = 1.0
+        + t2 * (-1.0 / 6.0
+            + t2 * (1.0 / 120.0
+                + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0 + t2 * (-1.0 / 39916800.0)))));
+    let c = 1.0 / 2.0
+        + t2 * (-1.0 / 24.0
+            + t2 * (1.0 / 720.0
+                + t2 * (-1.0 / 40320.0 + t2 * (1.0 / 3628800.0 + t2 * (-1.0 / 479001600.0)))));
     (a, b, c)
 }
 
